@@ -1,0 +1,1 @@
+"""The EMD Suspension Lab user interfaces: CLI and viser dashboard (figures live here)."""

@@ -1,0 +1,312 @@
+"""Frequency-domain performance of the PEMSS: output PSDs (Eq. 10), ride index, PSD peaks, sweeps.
+
+The data behind the paper's Figs. 4–9.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from model.params import SuspensionParams
+from model.road import RoadSpectrum
+from model.transfer import (
+    FrequencyResponse,
+    frequency_response,
+    polyval_last_axis,
+    transfer_polynomials,
+)
+from model.weighting import wk_magnitude
+
+__all__ = [
+    "FrequencyPanel",
+    "SweepResult",
+    "RI_BAND_HZ",
+    "default_display_grid",
+    "frequency_panel",
+    "ride_index",
+    "psd_peaks",
+    "sweep",
+]
+
+RI_BAND_HZ = (0.5, 80.0)
+"""Integration band of the ride index [Hz] (ISO 2631-1 W_k range)."""
+
+_RI_POINTS = 4001  # odd, for Simpson's rule on ln f
+_PEAK_BAND_HZ = (0.01, 500.0)
+_PEAK_POINTS = 1500
+_REFINE_POINTS = 41
+_REFINE_ROUNDS = 3
+
+
+def default_display_grid(n: int = 500) -> NDArray[np.float64]:
+    """``n`` log-spaced frequencies from 0.1 to 100 Hz [Hz]."""
+    return np.logspace(-1.0, 2.0, n)
+
+
+@lru_cache(maxsize=1)
+def _ri_grid() -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Frequencies [Hz] of the RI integral and Simpson weights for ∫ · df on ln f."""
+    f = np.geomspace(*RI_BAND_HZ, _RI_POINTS)
+    h = np.log(f[-1] / f[0]) / (_RI_POINTS - 1)
+    simpson = np.ones(_RI_POINTS)
+    simpson[1:-1:2] = 4.0
+    simpson[2:-1:2] = 2.0
+    weights = simpson * h / 3.0 * f * wk_magnitude(f) ** 2  # df = f dln f; W_k² folded in
+    f.setflags(write=False)
+    weights.setflags(write=False)
+    return f, weights
+
+
+def ride_index(
+    params: SuspensionParams,
+    road: RoadSpectrum,
+    speed_m_s: float,
+    R: ArrayLike | None = None,
+    Li: ArrayLike | None = None,
+) -> NDArray[np.float64] | float:
+    """Ride index RI [m/s²]: W_k-weighted r.m.s. body acceleration (ISO 2631-1).
+
+    RI = sqrt(∫ W_k(f)² G_a(f) df) over 0.5–80 Hz with G_a(f) = 2π |H1(j2πf)|² G_zg(2πf)
+    per Hz (Eq. 10, 11).
+
+    Parameters
+    ----------
+    params : SuspensionParams
+    road : RoadSpectrum
+    speed_m_s : float
+        Vehicle speed v [m/s].
+    R, Li : array_like, optional
+        Sweep values [Ω], [H]; the result has their broadcast shape.
+    """
+    f, weights = _ri_grid()
+    resp = frequency_response(params, f, R=R, Li=Li)
+    g_a_per_hz = 2.0 * np.pi * np.abs(resp.h1) ** 2 * road.psd_omega(resp.omega, speed_m_s)
+    ri = np.sqrt(g_a_per_hz @ weights)
+    return float(ri) if ri.ndim == 0 else ri
+
+
+def _refine_peak(
+    log_f_lo: NDArray[np.float64],
+    log_f_hi: NDArray[np.float64],
+    log_psd,  # callable: log f array (..., m) -> log PSD (..., m)
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Locate the maximum of ``log_psd`` inside [lo, hi] (vectorised over leading axes).
+
+    Repeated dense resampling around the best sample, finished by a parabola through the
+    three best points; the peak frequency is found to ~1e-7 in ln f.
+    """
+    lo, hi = log_f_lo, log_f_hi
+    t = np.linspace(0.0, 1.0, _REFINE_POINTS)
+    for _ in range(_REFINE_ROUNDS):
+        x = lo[..., None] + (hi - lo)[..., None] * t
+        y = log_psd(x)
+        k = np.clip(np.argmax(y, axis=-1), 1, _REFINE_POINTS - 2)
+        lo = np.take_along_axis(x, (k - 1)[..., None], -1)[..., 0]
+        hi = np.take_along_axis(x, (k + 1)[..., None], -1)[..., 0]
+    mid = 0.5 * (lo + hi)
+    x = np.stack([lo, mid, hi], axis=-1)
+    y = log_psd(x)
+    y0, y1, y2 = y[..., 0], y[..., 1], y[..., 2]
+    curv = y0 - 2.0 * y1 + y2
+    half = 0.5 * (hi - lo)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        shift = np.where(curv < 0, 0.5 * half * (y0 - y2) / curv, 0.0)
+    x_peak = mid + np.clip(shift, -half, half)
+    return x_peak, log_psd(x_peak[..., None])[..., 0]
+
+
+def psd_peaks(
+    params: SuspensionParams,
+    road: RoadSpectrum,
+    speed_m_s: float,
+    R: ArrayLike | None = None,
+    Li: ArrayLike | None = None,
+) -> dict[str, NDArray[np.float64]]:
+    """Peak values over frequency of the suspension-travel and tyre-deflection PSDs (Eq. 10).
+
+    "Max of G_Zsu" and "Max of G_Zug" of the paper's Figs. 5, 6, 8, 9, per rad/s like Eq. 11.
+
+    Returns
+    -------
+    dict
+        ``max_psd_suspension_travel`` and ``max_psd_tyre_deflection`` [m²/(rad/s)], and the
+        frequencies where they occur, ``peak_freq_suspension_travel_hz`` and
+        ``peak_freq_tyre_deflection_hz`` [Hz]. Arrays have the broadcast shape of R and Li.
+    """
+    f = np.geomspace(*_PEAK_BAND_HZ, _PEAK_POINTS)
+    resp = frequency_response(params, f, R=R, Li=Li)
+    road_psd = road.psd_omega(resp.omega, speed_m_s)
+    out: dict[str, NDArray[np.float64]] = {}
+    for key, h, index in (("suspension_travel", resp.h2, 2), ("tyre_deflection", resp.h3, 3)):
+        k = np.clip(np.argmax(np.abs(h) ** 2 * road_psd, axis=-1), 1, _PEAK_POINTS - 2)
+        log_f = np.log(f)
+
+        def log_psd(x: NDArray[np.float64], index: int = index) -> NDArray[np.float64]:
+            shape = x.shape
+            flat = x.reshape(shape[:-1] + (-1,))
+            return _log_psd_at(params, road, speed_m_s, R, Li, flat, index).reshape(shape)
+
+        x_peak, y_peak = _refine_peak(log_f[k - 1], log_f[k + 1], log_psd)
+        out[f"max_psd_{key}"] = np.exp(y_peak)
+        out[f"peak_freq_{key}_hz"] = np.exp(x_peak)
+    return out
+
+
+def _log_psd_at(
+    params: SuspensionParams,
+    road: RoadSpectrum,
+    speed_m_s: float,
+    R: ArrayLike | None,
+    Li: ArrayLike | None,
+    log_f: NDArray[np.float64],
+    index: int,
+) -> NDArray[np.float64]:
+    """ln of the travel (index 2) or tyre (index 3) PSD at per-row frequencies ``exp(log_f)``."""
+    poly = transfer_polynomials(params, R=R, Li=Li)
+    num = poly.num_h2 if index == 2 else poly.num_h3
+    omega = 2.0 * np.pi * np.exp(log_f)
+    h = polyval_last_axis(num, 1j * omega) / polyval_last_axis(poly.den, 1j * omega)
+    return np.log(np.abs(h) ** 2 * road.psd_omega(omega, speed_m_s))
+
+
+@dataclass(frozen=True)
+class FrequencyPanel:
+    """Everything the frequency-domain panel shows for one parameter set.
+
+    Attributes
+    ----------
+    response : FrequencyResponse
+        H1–H3 on the display grid.
+    road_psd : ndarray
+        Road displacement PSD G_zg [m²/(rad/s)] on the grid (Eq. 11).
+    psd_body_acceleration, psd_suspension_travel, psd_tyre_deflection : ndarray
+        Output PSDs per rad/s (Eq. 10) [(m/s²)²/(rad/s)], [m²/(rad/s)], [m²/(rad/s)].
+    ride_index_m_s2 : float
+        RI [m/s²].
+    max_psd_suspension_travel, max_psd_tyre_deflection : float
+        PSD peaks [m²/(rad/s)].
+    peak_freq_suspension_travel_hz, peak_freq_tyre_deflection_hz : float
+        Where those peaks occur [Hz].
+    """
+
+    response: FrequencyResponse
+    road_psd: NDArray[np.float64]
+    psd_body_acceleration: NDArray[np.float64]
+    psd_suspension_travel: NDArray[np.float64]
+    psd_tyre_deflection: NDArray[np.float64]
+    ride_index_m_s2: float
+    max_psd_suspension_travel: float
+    max_psd_tyre_deflection: float
+    peak_freq_suspension_travel_hz: float
+    peak_freq_tyre_deflection_hz: float
+
+    @property
+    def freq_hz(self) -> NDArray[np.float64]:
+        """Display frequencies [Hz]."""
+        return self.response.freq_hz
+
+
+def frequency_panel(
+    params: SuspensionParams,
+    road: RoadSpectrum,
+    speed_m_s: float | None = None,
+    freq_hz: ArrayLike | None = None,
+) -> FrequencyPanel:
+    """Compute H1–H3, the PSDs of Eq. 10, RI and the PSD peaks for one parameter set.
+
+    Parameters
+    ----------
+    params : SuspensionParams
+    road : RoadSpectrum
+    speed_m_s : float, optional
+        Vehicle speed [m/s]; default ``params.speed``.
+    freq_hz : array_like, optional
+        Display grid [Hz]; default 500 log-spaced points 0.1–100 Hz.
+    """
+    v = params.speed if speed_m_s is None else float(speed_m_s)
+    f = default_display_grid() if freq_hz is None else freq_hz
+    resp = frequency_response(params, f)
+    road_psd = road.psd_omega(resp.omega, v)
+    peaks = psd_peaks(params, road, v)
+    return FrequencyPanel(
+        response=resp,
+        road_psd=road_psd,
+        psd_body_acceleration=np.abs(resp.h1) ** 2 * road_psd,
+        psd_suspension_travel=np.abs(resp.h2) ** 2 * road_psd,
+        psd_tyre_deflection=np.abs(resp.h3) ** 2 * road_psd,
+        ride_index_m_s2=float(ride_index(params, road, v)),
+        **{k: float(val) for k, val in peaks.items()},
+    )
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Metrics over a grid of one EMD parameter × vehicle speed (Figs. 4–9).
+
+    Attributes
+    ----------
+    parameter : str
+        ``"R"`` [Ω] or ``"Li"`` [H].
+    values : ndarray
+        Swept values, shape (n,).
+    speeds_m_s : ndarray
+        Speeds [m/s], shape (m,).
+    ride_index_m_s2, max_psd_suspension_travel, max_psd_tyre_deflection : ndarray
+        Shape (n, m).
+    """
+
+    parameter: str
+    values: NDArray[np.float64]
+    speeds_m_s: NDArray[np.float64]
+    ride_index_m_s2: NDArray[np.float64]
+    max_psd_suspension_travel: NDArray[np.float64]
+    max_psd_tyre_deflection: NDArray[np.float64]
+
+
+def sweep(
+    params: SuspensionParams,
+    road: RoadSpectrum,
+    parameter: str,
+    values: ArrayLike,
+    speeds_m_s: ArrayLike,
+) -> SweepResult:
+    """RI, Max G_Zsu and Max G_Zug over ``values`` of R or L_i at several speeds.
+
+    For the road form of Eq. 11, G_zg(ω; v) = C_sp (2π v)^(N−1) ω^(−N): a speed change only
+    scales every output PSD by v^(N−1) (RI by v^((N−1)/2)), so the model is evaluated once per
+    value and scaled to each speed exactly.
+
+    Parameters
+    ----------
+    parameter : {"R", "Li"}
+        Which EMD parameter is swept (units Ω or H).
+    values : array_like
+        Values of it, each valid for :class:`SuspensionParams`.
+    speeds_m_s : array_like
+        Vehicle speeds [m/s], > 0.
+    """
+    if parameter not in ("R", "Li"):
+        raise ValueError(f"parameter {parameter!r} cannot be swept; allowed: R, Li")
+    vals = np.atleast_1d(np.asarray(values, dtype=float))
+    speeds = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
+    for v in vals:
+        params.replace(**{parameter: float(v)})  # validates each value
+    if not np.all(np.isfinite(speeds)) or np.any(speeds <= 0):
+        raise ValueError("speeds must be finite and > 0 m/s")
+    kw = {parameter: vals}
+    v_ref = 1.0
+    ri_ref = np.asarray(ride_index(params, road, v_ref, **kw))
+    peaks = psd_peaks(params, road, v_ref, **kw)
+    scale = (speeds / v_ref) ** (road.waviness - 1.0)
+    return SweepResult(
+        parameter=parameter,
+        values=vals,
+        speeds_m_s=speeds,
+        ride_index_m_s2=ri_ref[:, None] * np.sqrt(scale)[None, :],
+        max_psd_suspension_travel=peaks["max_psd_suspension_travel"][:, None] * scale[None, :],
+        max_psd_tyre_deflection=peaks["max_psd_tyre_deflection"][:, None] * scale[None, :],
+    )
