@@ -141,7 +141,8 @@ class SuspensionParams:
             raise ValueError(f"ce = {self.ce:g} N s/m is out of range: allowed ≥ 0")
         if self.R_min >= self.R_max:
             raise ValueError(
-                f"R_min = {self.R_min:g} Ω is out of range: allowed R_min < R_max = {self.R_max:g} Ω"
+                f"R_min = {self.R_min:g} Ω is out of range: "
+                f"allowed R_min < R_max = {self.R_max:g} Ω"
             )
         if not self.R_min < self.R_c < self.R_max:
             raise ValueError(

@@ -147,7 +147,7 @@ def psd_peaks(
 
         def log_psd(x: NDArray[np.float64], index: int = index) -> NDArray[np.float64]:
             shape = x.shape
-            flat = x.reshape(shape[:-1] + (-1,))
+            flat = x.reshape((*shape[:-1], -1))
             return _log_psd_at(params, road, speed_m_s, R, Li, flat, index).reshape(shape)
 
         x_peak, y_peak = _refine_peak(log_f[k - 1], log_f[k + 1], log_psd)

@@ -198,7 +198,7 @@ def polyval_last_axis(coeffs: NDArray[np.float64], s: NDArray[np.complex128]) ->
 
     ``coeffs`` of shape (..., n) and ``s`` of shape (m,) or (..., m) give shape (..., m).
     """
-    out = np.zeros(np.broadcast_shapes(coeffs.shape[:-1] + (1,), s.shape), dtype=complex)
+    out = np.zeros(np.broadcast_shapes((*coeffs.shape[:-1], 1), s.shape), dtype=complex)
     for k in range(coeffs.shape[-1]):
         out = out * s + coeffs[..., k, np.newaxis]
     return out
