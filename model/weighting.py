@@ -92,9 +92,7 @@ def wk_digital_sos(fs_hz: float) -> NDArray[np.float64]:
     num, den = wk_polynomials()
     z, p, k = signal.tf2zpk(num, den)
     zd, pd, kd = signal.bilinear_zpk(z, p, k, fs_hz)
-    sos = signal.zpk2sos(zd, pd, kd)
-    sos.setflags(write=False)
-    return sos
+    return signal.zpk2sos(zd, pd, kd)
 
 
 def wk_filter(acc_m_s2: ArrayLike, fs_hz: float) -> NDArray[np.float64]:

@@ -1,0 +1,236 @@
+"""Road profiles for the time domain: ISO 8608 synthesis and CSV import (MODEL.md §3).
+
+The paper's measured Tehran road (its Fig. 12) is not published; these are the stand-ins:
+
+* :func:`synthesize_iso_profile` — a profile in distance from the spatial PSD of Eq. 11 with
+  random phases (seeded), by inverse FFT;
+* :func:`load_profile_csv` — a file with header ``distance_m,elevation_m`` or
+  ``time_s,elevation_m``.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+import os
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from model.road import RoadSpectrum
+
+__all__ = [
+    "RoadProfile",
+    "RoadProfileError",
+    "synthesize_iso_profile",
+    "iso_profile_for_run",
+    "load_profile_csv",
+    "SYNTHESIS_BAND_CYCLES_M",
+    "MAX_CSV_BYTES",
+    "MAX_CSV_ROWS",
+]
+
+SYNTHESIS_BAND_CYCLES_M = (0.011, 2.83)
+"""Spatial-frequency band of the synthesised profiles [cycles/m] (MODEL.md §3)."""
+
+MAX_CSV_BYTES = 20 * 1024 * 1024
+MAX_CSV_ROWS = 1_000_000
+_MIN_CSV_ROWS = 2
+
+
+class RoadProfileError(ValueError):
+    """A road profile that cannot be used (malformed file, bad values, too short, …)."""
+
+
+@dataclass(frozen=True)
+class RoadProfile:
+    """Road elevation along distance or time, linearly interpolated between samples.
+
+    Attributes
+    ----------
+    axis : {"distance", "time"}
+        Whether ``x`` is distance along the road [m] or time [s].
+    x : ndarray
+        Strictly increasing sample positions [m] or times [s].
+    elevation_m : ndarray
+        Road elevation z_g at ``x`` [m].
+    name : str
+        Label for display.
+    """
+
+    axis: Literal["distance", "time"]
+    x: NDArray[np.float64]
+    elevation_m: NDArray[np.float64]
+    name: str = "profile"
+
+    def __post_init__(self) -> None:
+        if self.axis not in ("distance", "time"):
+            raise RoadProfileError(f"axis must be 'distance' or 'time', got {self.axis!r}")
+        x = np.asarray(self.x, dtype=float)
+        z = np.asarray(self.elevation_m, dtype=float)
+        if x.ndim != 1 or x.shape != z.shape or x.size < _MIN_CSV_ROWS:
+            raise RoadProfileError("a road profile needs ≥ 2 samples of x and elevation")
+        if not (np.all(np.isfinite(x)) and np.all(np.isfinite(z))):
+            raise RoadProfileError("road profile values must be finite")
+        if np.any(np.diff(x) <= 0):
+            raise RoadProfileError(f"{self.axis} must be strictly increasing")
+        x.setflags(write=False)
+        z.setflags(write=False)
+        object.__setattr__(self, "x", x)
+        object.__setattr__(self, "elevation_m", z)
+
+    def max_duration_s(self, speed_m_s: float) -> float:
+        """Longest time the profile covers at ``speed_m_s`` [m/s], starting at its first sample."""
+        span = float(self.x[-1] - self.x[0])
+        return span if self.axis == "time" else span / speed_m_s
+
+    def elevation_at(self, time_s: ArrayLike, speed_m_s: float) -> NDArray[np.float64]:
+        """Elevation z_g [m] met by the tyre at times ``time_s`` [s] from the profile's start.
+
+        Distance profiles are passed at constant speed: position = x[0] + v·t.
+        """
+        t = np.asarray(time_s, dtype=float)
+        pos = self.x[0] + (t if self.axis == "time" else speed_m_s * t)
+        return np.interp(pos, self.x, self.elevation_m)
+
+
+def synthesize_iso_profile(
+    road: RoadSpectrum,
+    length_m: float,
+    seed: int = 0,
+    dx_m: float = 0.02,
+    band_cycles_m: tuple[float, float] = SYNTHESIS_BAND_CYCLES_M,
+) -> RoadProfile:
+    """Random road profile with the spatial PSD of ``road`` (ISO 8608, Eq. 11), in distance.
+
+    Harmonics n_k = k / L on the FFT grid inside ``band_cycles_m`` get amplitudes
+    A_k = sqrt(2 G_d(n_k) Δn) and uniform random phases; the profile is their inverse FFT.
+    Its variance is Σ A_k²/2 = Σ G_d(n_k) Δn ≈ ∫ G_d dn over the band.
+
+    Parameters
+    ----------
+    road : RoadSpectrum
+        Spatial PSD G_d(n) = C_sp n^(−N) [m³].
+    length_m : float
+        Profile length [m] (> 0, ≤ 1e6).
+    seed : int
+        Seed of the random phases; the same seed gives the same road.
+    dx_m : float
+        Sample spacing [m]; must resolve the band (dx ≤ 1 / (4 n_max)).
+    band_cycles_m : (float, float)
+        Spatial-frequency band [cycles/m]; default 0.011–2.83 (MODEL.md §3).
+
+    Returns
+    -------
+    RoadProfile
+        Axis ``"distance"``, starting at x = 0.
+    """
+    n_lo, n_hi = band_cycles_m
+    if not (math.isfinite(length_m) and 0 < length_m <= 1e6):
+        raise RoadProfileError(f"length_m = {length_m!r} is out of range: allowed 0 < L ≤ 1e6 m")
+    if not 0 < n_lo < n_hi:
+        raise RoadProfileError(f"band {band_cycles_m!r} must satisfy 0 < n_lo < n_hi")
+    if not (math.isfinite(dx_m) and 0 < dx_m <= 1.0 / (4.0 * n_hi)):
+        raise RoadProfileError(f"dx_m = {dx_m!r} must be > 0 and ≤ 1/(4 n_hi) m")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise RoadProfileError(f"seed = {seed!r} must be an integer ≥ 0")
+    # Period of the FFT at least 1/n_lo so the lowest band frequency is represented.
+    n_samples = math.ceil(max(length_m, 1.0 / n_lo) / dx_m) + 1
+    n_fft = 1 << max(int(n_samples - 1).bit_length(), 4)
+    period = n_fft * dx_m
+    dn = 1.0 / period
+    n = np.arange(n_fft // 2 + 1) * dn
+    in_band = (n >= n_lo) & (n <= n_hi)
+    amplitude = np.zeros_like(n)
+    amplitude[in_band] = np.sqrt(2.0 * road.spatial_psd(n[in_band]) * dn)
+    phase = np.random.default_rng(int(seed)).uniform(0.0, 2.0 * np.pi, n.size)
+    spectrum = amplitude * np.exp(1j * phase) * (n_fft / 2.0)
+    z = np.fft.irfft(spectrum, n_fft)[:n_samples]
+    x = np.arange(n_samples) * dx_m
+    label = f"ISO 8608 {road.name}" if len(road.name) == 1 else road.name
+    return RoadProfile(axis="distance", x=x, elevation_m=z, name=f"{label}, seed {seed}")
+
+
+def load_profile_csv(
+    source: str | os.PathLike[str] | bytes, name: str | None = None
+) -> RoadProfile:
+    """Read a road profile CSV: header ``distance_m,elevation_m`` or ``time_s,elevation_m``.
+
+    Parameters
+    ----------
+    source : path or bytes
+        A file path, or the file's content as bytes (e.g. an upload).
+    name : str, optional
+        Label; default the file name.
+
+    Raises
+    ------
+    RoadProfileError
+        Empty or huge file, missing or unknown columns, non-numeric or non-finite values,
+        non-increasing time or distance, fewer than 2 rows. The message says which row.
+    """
+    if isinstance(source, bytes):
+        data, label = source, name or "uploaded CSV"
+    else:
+        path = os.fspath(source)
+        label = name or os.path.basename(path)
+        try:
+            size = os.path.getsize(path)
+        except OSError as exc:
+            raise RoadProfileError(f"cannot read {path!r}: {exc.strerror}") from None
+        if size > MAX_CSV_BYTES:
+            raise RoadProfileError(
+                f"{label}: file is {size / 2**20:.1f} MiB; allowed ≤ {MAX_CSV_BYTES // 2**20} MiB"
+            )
+        with open(path, "rb") as fh:
+            data = fh.read()
+    if len(data) > MAX_CSV_BYTES:
+        raise RoadProfileError(
+            f"{label}: file is {len(data) / 2**20:.1f} MiB; allowed ≤ {MAX_CSV_BYTES // 2**20} MiB"
+        )
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise RoadProfileError(f"{label}: not a UTF-8 text file") from None
+    lines = [ln.strip() for ln in io.StringIO(text) if ln.strip()]
+    if not lines:
+        raise RoadProfileError(f"{label}: the file is empty")
+    header = [h.strip().lower() for h in lines[0].split(",")]
+    allowed = "'distance_m,elevation_m' or 'time_s,elevation_m'"
+    if len(header) != 2 or header[1] != "elevation_m" or header[0] not in ("distance_m", "time_s"):
+        raise RoadProfileError(f"{label}: header is {lines[0]!r}; expected {allowed}")
+    rows = lines[1:]
+    if len(rows) > MAX_CSV_ROWS:
+        raise RoadProfileError(f"{label}: {len(rows)} rows; allowed ≤ {MAX_CSV_ROWS}")
+    if len(rows) < _MIN_CSV_ROWS:
+        raise RoadProfileError(f"{label}: needs at least {_MIN_CSV_ROWS} data rows")
+    values = np.empty((len(rows), 2))
+    for k, row in enumerate(rows):
+        cells = row.split(",")
+        if len(cells) != 2:
+            raise RoadProfileError(f"{label}, line {k + 2}: expected 2 values, got {len(cells)}")
+        try:
+            values[k] = [float(c) for c in cells]
+        except ValueError:
+            raise RoadProfileError(f"{label}, line {k + 2}: {row!r} is not numeric") from None
+        if not np.all(np.isfinite(values[k])):
+            raise RoadProfileError(f"{label}, line {k + 2}: {row!r} is not finite")
+    steps = np.diff(values[:, 0])
+    if np.any(steps <= 0):
+        bad = int(np.argmax(steps <= 0)) + 3
+        raise RoadProfileError(f"{label}, line {bad}: {header[0]} must be strictly increasing")
+    axis: Literal["distance", "time"] = "distance" if header[0] == "distance_m" else "time"
+    return RoadProfile(axis=axis, x=values[:, 0], elevation_m=values[:, 1], name=label)
+
+
+def iso_profile_for_run(
+    road: RoadSpectrum, speed_m_s: float, duration_s: float, seed: int = 0
+) -> RoadProfile:
+    """A synthesised profile just long enough for ``duration_s`` [s] at ``speed_m_s`` [m/s]."""
+    if not (math.isfinite(speed_m_s) and speed_m_s > 0):
+        raise RoadProfileError(f"speed = {speed_m_s!r} m/s is out of range: allowed > 0")
+    if not (math.isfinite(duration_s) and duration_s > 0):
+        raise RoadProfileError(f"duration = {duration_s!r} s is out of range: allowed > 0")
+    return synthesize_iso_profile(road, speed_m_s * duration_s + 1.0, seed=seed)

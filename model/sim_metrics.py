@@ -1,0 +1,145 @@
+"""Metrics of a time-domain simulation (paper Figs. 13–18): RI, MST, MTD, E, energies, PSDs."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import signal
+
+from model.simulation import SimulationResult
+from model.weighting import wk_filter
+
+__all__ = ["SimulationMetrics", "WelchPsds", "simulation_metrics", "welch_psds", "settle_index"]
+
+
+@dataclass(frozen=True)
+class SimulationMetrics:
+    """Scalar results of one simulation (SI units).
+
+    Attributes
+    ----------
+    ride_index_m_s2 : float
+        RI: r.m.s. of the W_k-weighted body acceleration after the settling time (ISO 2631-1).
+    max_suspension_travel_m : float
+        MST = max |z_s − z_u| after the settling time [m].
+    max_tyre_deflection_m : float
+        MTD = max |z_u − z_g| after the settling time [m].
+    capacitor_voltage_final_v : float
+        E at the end [V].
+    energy_mechanical_in_j, energy_resistor_j, energy_friction_j, energy_capacitor_j : float
+        Totals at the end [J]: ∫Φ i ż_sE dt, ∫R i² dt, ∫c_e ż_sE² dt, ½ c_cap E².
+    energy_balance_error : float
+        Relative closing error of the circuit's energy balance.
+    settle_s, duration_s : float
+        Settling time excluded from RI, MST, MTD and the record length [s].
+    """
+
+    ride_index_m_s2: float
+    max_suspension_travel_m: float
+    max_tyre_deflection_m: float
+    capacitor_voltage_final_v: float
+    energy_mechanical_in_j: float
+    energy_resistor_j: float
+    energy_friction_j: float
+    energy_capacitor_j: float
+    energy_balance_error: float
+    settle_s: float
+    duration_s: float
+
+
+@dataclass(frozen=True)
+class WelchPsds:
+    """One-sided Welch PSDs per Hz of a simulation after the settling time.
+
+    Attributes
+    ----------
+    freq_hz : ndarray
+    body_acc : ndarray
+        Body acceleration [(m/s²)²/Hz] (Fig. 17).
+    current : ndarray
+        Coil current [A²/Hz] (Fig. 18).
+    suspension_travel, tyre_deflection : ndarray
+        [m²/Hz].
+    """
+
+    freq_hz: NDArray[np.float64]
+    body_acc: NDArray[np.float64]
+    current: NDArray[np.float64]
+    suspension_travel: NDArray[np.float64]
+    tyre_deflection: NDArray[np.float64]
+
+
+def settle_index(result: SimulationResult, settle_s: float) -> int:
+    """Index of the first sample at or after ``settle_s`` [s].
+
+    Raises
+    ------
+    ValueError
+        If ``settle_s`` is negative, not finite, or leaves less than 0.5 s of record.
+    """
+    duration = float(result.time_s[-1])
+    if not (np.isfinite(settle_s) and 0.0 <= settle_s <= duration - 0.5):
+        raise ValueError(
+            f"settle = {settle_s!r} s is out of range: allowed 0 … {max(duration - 0.5, 0):g} s "
+            f"(duration − 0.5 s) for a {duration:g} s record"
+        )
+    return int(np.searchsorted(result.time_s, settle_s - 1e-12))
+
+
+def simulation_metrics(result: SimulationResult, settle_s: float = 1.0) -> SimulationMetrics:
+    """RI, MST, MTD, final capacitor voltage and energy totals of ``result``.
+
+    The W_k filter (ISO 2631-1) runs over the whole record from rest; only its output after
+    ``settle_s`` enters the r.m.s., so the filter's own transient is excluded too.
+    """
+    k = settle_index(result, settle_s)
+    fs = 1.0 / result.time_step_s
+    weighted = wk_filter(result.body_acc_m_s2, fs)[k:]
+    return SimulationMetrics(
+        ride_index_m_s2=float(np.sqrt(np.mean(weighted**2))),
+        max_suspension_travel_m=float(np.max(np.abs(result.suspension_travel_m[k:]))),
+        max_tyre_deflection_m=float(np.max(np.abs(result.tyre_deflection_m[k:]))),
+        capacitor_voltage_final_v=float(result.capacitor_v[-1]),
+        energy_mechanical_in_j=float(result.energy_mechanical_in_j[-1]),
+        energy_resistor_j=float(result.energy_resistor_j[-1]),
+        energy_friction_j=float(result.energy_friction_j[-1]),
+        energy_capacitor_j=float(result.energy_capacitor_j[-1]),
+        energy_balance_error=result.energy_balance_error,
+        settle_s=float(result.time_s[k]),
+        duration_s=float(result.time_s[-1]),
+    )
+
+
+def welch_psds(
+    result: SimulationResult, settle_s: float = 1.0, segment_s: float = 4.0
+) -> WelchPsds:
+    """Welch PSDs (Hann window, 50 % overlap, ``segment_s`` [s] segments) after ``settle_s``.
+
+    The record is first decimated to ≥ 500 Hz with an anti-alias filter (scipy.signal.decimate)
+    so the PSDs cover 0–250 Hz at little cost. See scipy.signal.welch.
+    """
+    k = settle_index(result, settle_s)
+    fs = 1.0 / result.time_step_s
+    q = max(int(fs // 500.0), 1)
+    series = np.stack(
+        [
+            result.body_acc_m_s2[k:],
+            result.current_a[k:],
+            result.suspension_travel_m[k:],
+            result.tyre_deflection_m[k:],
+        ]
+    )
+    if q > 1:
+        series = signal.decimate(series, q, ftype="fir", axis=-1, zero_phase=True)
+    fs_dec = fs / q
+    nperseg = min(series.shape[-1], int(segment_s * fs_dec))
+    f, pxx = signal.welch(series, fs=fs_dec, nperseg=nperseg, axis=-1)
+    return WelchPsds(
+        freq_hz=f,
+        body_acc=pxx[0],
+        current=pxx[1],
+        suspension_travel=pxx[2],
+        tyre_deflection=pxx[3],
+    )

@@ -1,0 +1,368 @@
+"""Time-domain simulation of the semi-active modified EMD suspension (SAEMSS), paper Section 3.
+
+Equations (Eq. 12–16, MODEL.md §3), with z_sE = z_s − z_EMD and v = ż_sE:
+
+    m_s   z̈_s = −k_s (z_s − z_u) + f
+    m_EMD z̈_E = −k_a (z_E − z_u) − f
+    m_u   z̈_u =  k_a (z_E − z_u) + k_s (z_s − z_u) − k_t (z_u − z_g)
+    f = −Φ i − c_e v − I_e (z̈_s − z̈_E)        (Eq. 2 with z_sE; 2×2 mass matrix)
+    L_i di/dt = Φ v − R i − m E sgn(v),   c_cap dE/dt = m i sgn(v)
+
+where m = 1 in regeneration mode and 0 in dissipation mode. Regeneration needs Φ|v| ≥ E
+(Eq. 15) and, because the rectifier's diodes block reverse current, i·sgn(v) ≥ 0: a current
+that still flows against the rectified polarity (it lags v by about L_i/R) circulates through
+R alone, as in dissipation mode. Without that condition E would fall below zero whenever
+L_i/R is long compared with a velocity half-period (e.g. L_i = 50 mH, R = 0.5 Ω).
+
+Integration scheme — exponential time differencing RK4 (Cox & Matthews 2002) on a fixed step:
+
+* the coil current has the stiff linear term −(R/L_i) i (R/L_i reaches 6·10⁴ s⁻¹ over the
+  dashboard's slider range); ETDRK4 integrates it exactly, so the step is not bound by L_i/R and
+  the quasi-static limit i → (Φ v − E)/R is reproduced for any R/L_i·h;
+* every other state has no stiff linear part and ETDRK4 reduces to the classical RK4 there;
+* R(t) and the circuit mode are sampled at the start of each step and held over it (a
+  controller running at 1/h; 5 kHz by default). The step (2·10⁻⁴ s) resolves the fastest
+  mechanical mode of the slider range (EMD mass on k_a = 2·10⁶ N/m, ~70 Hz) and road content
+  up to 2.83 cycles/m at 150 km/h (118 Hz) with ≥ 40 steps per period.
+* the energies ∫Φ i v dt, ∫R i² dt and ∫c_e v² dt are integrated as extra states with the
+  same stages, so the balance Φ∫iv = ½L_i i² + ∫R i² + ½c_cap E² checks the integrator.
+
+The loop is compiled with numba (``cache=True``: compiled once, then loaded from the cache).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+from model.controllers import Controller, controller_resistance
+from model.params import SuspensionParams
+from model.road_profile import RoadProfile, RoadProfileError
+
+__all__ = [
+    "SimulationResult",
+    "simulate",
+    "road_input",
+    "DEFAULT_TIME_STEP_S",
+    "MAX_DURATION_S",
+    "warm_up",
+]
+
+DEFAULT_TIME_STEP_S = 2e-4
+MAX_DURATION_S = 600.0
+
+# Columns of the kernel's output array.
+_ZS, _ZE, _ZU, _VS, _VE, _VU, _I, _E, _WM, _WR, _WF, _AS, _R, _MODE = range(14)
+_N_STATE = 11
+_N_OUT = 14
+
+
+@njit(cache=True)
+def _phi_functions(z: float) -> tuple[float, float, float]:
+    """φ1(z), φ2(z), φ3(z) of exponential integrators, accurate also for small |z|."""
+    if abs(z) < 0.2:
+        # Taylor series: φk(z) = Σ z^j / (j + k)!
+        p1 = 0.0
+        p2 = 0.0
+        p3 = 0.0
+        term = 1.0
+        fact1, fact2, fact3 = 1.0, 2.0, 6.0
+        for j in range(12):
+            p1 += term / fact1
+            p2 += term / fact2
+            p3 += term / fact3
+            term *= z
+            fact1 *= j + 2
+            fact2 *= j + 3
+            fact3 *= j + 4
+        return p1, p2, p3
+    ez = math.exp(z)
+    p1 = (ez - 1.0) / z
+    p2 = (ez - 1.0 - z) / (z * z)
+    p3 = (ez - 1.0 - z - 0.5 * z * z) / (z * z * z)
+    return p1, p2, p3
+
+
+@njit(cache=True)
+def _derivatives(y, zg, r, mode, sgn, c, dy):  # pragma: no cover - compiled
+    """Right-hand side without the coil's linear term −(R/L) i (handled exactly)."""
+    ms, me, mu, ks, ka, kt, phi, ie, ce, li, ccap = (
+        c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10],
+    )  # fmt: skip
+    zs, ze, zu, vs, ve, vu, i, e = y[0], y[1], y[2], y[3], y[4], y[5], y[6], y[7]
+    v = vs - ve
+    fs = -ks * (zs - zu) - phi * i - ce * v
+    fe = -ka * (ze - zu) + phi * i + ce * v
+    det = ms * me + ie * (ms + me)
+    acc_s = ((me + ie) * fs + ie * fe) / det
+    acc_e = (ie * fs + (ms + ie) * fe) / det
+    dy[0] = vs
+    dy[1] = ve
+    dy[2] = vu
+    dy[3] = acc_s
+    dy[4] = acc_e
+    dy[5] = (ka * (ze - zu) + ks * (zs - zu) - kt * (zu - zg)) / mu
+    dy[6] = (phi * v - mode * e * sgn) / li
+    dy[7] = mode * i * sgn / ccap
+    dy[8] = phi * i * v
+    dy[9] = r * i * i
+    dy[10] = ce * v * v
+    return acc_s
+
+
+@njit(cache=True)
+def _run(h, n_steps, zg_half, consts, kind, coeffs):  # pragma: no cover - compiled
+    """Integrate ``n_steps`` steps of size ``h``; ``zg_half`` holds z_g every h/2."""
+    out = np.zeros((n_steps + 1, _N_OUT))
+    y = np.zeros(_N_STATE)
+    ya = np.zeros(_N_STATE)
+    yb = np.zeros(_N_STATE)
+    yc = np.zeros(_N_STATE)
+    ku = np.zeros(_N_STATE)
+    ka_ = np.zeros(_N_STATE)
+    kb = np.zeros(_N_STATE)
+    kc = np.zeros(_N_STATE)
+    phi, li = consts[6], consts[9]
+    for n in range(n_steps + 1):
+        vs, ve, vu, i, e = y[3], y[4], y[5], y[6], y[7]
+        v = vs - ve
+        sgn = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+        mode = 1.0 if (phi * abs(v) >= e and i * sgn >= 0.0) else 0.0
+        r = controller_resistance(kind, coeffs, vs, vu)
+        acc_s = _derivatives(y, zg_half[2 * n], r, mode, sgn, consts, ku)
+        row = out[n]
+        for j in range(_N_STATE):
+            row[j] = y[j]
+        row[_AS] = acc_s
+        row[_R] = r
+        row[_MODE] = mode
+        if n == n_steps:
+            break
+        # ETDRK4 (Cox-Matthews); linear coefficient −a on the current only.
+        z = -(r / li) * h
+        e_half = math.exp(0.5 * z)
+        e_full = e_half * e_half
+        p1h = _phi_functions(0.5 * z)[0]
+        p1, p2, p3 = _phi_functions(z)
+        g_half = 0.5 * h * p1h
+        f1 = h * (p1 - 3.0 * p2 + 4.0 * p3)
+        f2 = h * (2.0 * p2 - 4.0 * p3)
+        f3 = h * (4.0 * p3 - p2)
+        for j in range(_N_STATE):
+            ya[j] = y[j] + 0.5 * h * ku[j]
+        ya[6] = e_half * y[6] + g_half * ku[6]
+        _derivatives(ya, zg_half[2 * n + 1], r, mode, sgn, consts, ka_)
+        for j in range(_N_STATE):
+            yb[j] = y[j] + 0.5 * h * ka_[j]
+        yb[6] = e_half * y[6] + g_half * ka_[6]
+        _derivatives(yb, zg_half[2 * n + 1], r, mode, sgn, consts, kb)
+        for j in range(_N_STATE):
+            yc[j] = y[j] + h * kb[j]
+        yc[6] = e_half * ya[6] + g_half * (2.0 * kb[6] - ku[6])
+        _derivatives(yc, zg_half[2 * n + 2], r, mode, sgn, consts, kc)
+        for j in range(_N_STATE):
+            y[j] += h / 6.0 * (ku[j] + 2.0 * ka_[j] + 2.0 * kb[j] + kc[j])
+        y[6] = e_full * out[n, 6] + f1 * ku[6] + f2 * (ka_[6] + kb[6]) + f3 * kc[6]
+        if y[7] < 0.0:  # the rectifier cannot charge the capacitor in reverse
+            y[7] = 0.0
+    return out
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Time histories of one simulation, sampled every ``time_step_s`` (SI units).
+
+    Attributes
+    ----------
+    time_s : ndarray
+        Time t [s].
+    zg_m, zs_m, zemd_m, zu_m : ndarray
+        Road, body, EMD-mass and wheel displacements [m].
+    vs_m_s, vemd_m_s, vu_m_s : ndarray
+        Body, EMD-mass and wheel velocities [m/s].
+    body_acc_m_s2 : ndarray
+        Body acceleration z̈_s [m/s²].
+    current_a : ndarray
+        Coil current i [A].
+    capacitor_v : ndarray
+        Capacitor voltage E [V].
+    resistance_ohm : ndarray
+        Circuit resistance R [Ω] set by the controller (held over the following step).
+    regenerating : ndarray of bool
+        True where the circuit is in regeneration mode (Eq. 15), False in dissipation (Eq. 16).
+    energy_mechanical_in_j : ndarray
+        ∫Φ i ż_sE dt, mechanical power into the circuit, cumulative [J].
+    energy_resistor_j, energy_friction_j : ndarray
+        ∫R i² dt and ∫c_e ż_sE² dt, cumulative [J].
+    controller : str
+        Name of the resistance law.
+    params : SuspensionParams
+    time_step_s : float
+        Integration (and sampling) step h [s].
+    """
+
+    time_s: NDArray[np.float64]
+    zg_m: NDArray[np.float64]
+    zs_m: NDArray[np.float64]
+    zemd_m: NDArray[np.float64]
+    zu_m: NDArray[np.float64]
+    vs_m_s: NDArray[np.float64]
+    vemd_m_s: NDArray[np.float64]
+    vu_m_s: NDArray[np.float64]
+    body_acc_m_s2: NDArray[np.float64]
+    current_a: NDArray[np.float64]
+    capacitor_v: NDArray[np.float64]
+    resistance_ohm: NDArray[np.float64]
+    regenerating: NDArray[np.bool_]
+    energy_mechanical_in_j: NDArray[np.float64]
+    energy_resistor_j: NDArray[np.float64]
+    energy_friction_j: NDArray[np.float64]
+    controller: str
+    params: SuspensionParams
+    time_step_s: float
+
+    @property
+    def energy_capacitor_j(self) -> NDArray[np.float64]:
+        """Energy stored in the capacitor, ½ c_cap E² [J]."""
+        return 0.5 * self.params.c_cap * self.capacitor_v**2
+
+    @property
+    def energy_coil_j(self) -> NDArray[np.float64]:
+        """Magnetic energy of the coil, ½ L_i i² [J]."""
+        return 0.5 * self.params.Li * self.current_a**2
+
+    @property
+    def energy_balance_error(self) -> float:
+        """Relative closing error of the circuit's energy balance at the end (MODEL.md §3).
+
+        (∫Φ i v − ½L i² − ∫R i² − ½c E²) / ∫Φ i v; 0 for an exact integrator.
+        """
+        w_in = float(self.energy_mechanical_in_j[-1])
+        w_out = float(
+            self.energy_coil_j[-1] + self.energy_resistor_j[-1] + self.energy_capacitor_j[-1]
+        )
+        return (w_in - w_out) / w_in if w_in > 0 else 0.0
+
+    @property
+    def suspension_travel_m(self) -> NDArray[np.float64]:
+        """z_s − z_u [m]."""
+        return self.zs_m - self.zu_m
+
+    @property
+    def tyre_deflection_m(self) -> NDArray[np.float64]:
+        """z_u − z_g [m]."""
+        return self.zu_m - self.zg_m
+
+
+def road_input(profile: RoadProfile, speed_m_s: float) -> Callable[[NDArray], NDArray]:
+    """z_g(t) [m] fed to the model: the profile at ``speed_m_s``, shifted so z_g(0) = 0.
+
+    The model starts at rest in static equilibrium (all states zero); removing the profile's
+    initial elevation avoids a spurious step at t = 0 (a constant offset has no other effect).
+    """
+    z0 = float(profile.elevation_at(0.0, speed_m_s))
+
+    def zg(t: NDArray) -> NDArray:
+        return profile.elevation_at(t, speed_m_s) - z0
+
+    return zg
+
+
+def _consts(params: SuspensionParams) -> NDArray[np.float64]:
+    p = params
+    return np.array(
+        [p.ms, p.m_emd, p.mu, p.ks, p.ka, p.kt, p.phi, p.Ie, p.ce, p.Li, p.c_cap], dtype=float
+    )
+
+
+def simulate(
+    params: SuspensionParams,
+    controller: Controller,
+    profile: RoadProfile,
+    duration_s: float | None = None,
+    time_step_s: float = DEFAULT_TIME_STEP_S,
+) -> SimulationResult:
+    """Simulate the modified EMD suspension over ``profile`` at ``params.speed`` (Eq. 12–19).
+
+    Parameters
+    ----------
+    params : SuspensionParams
+        Model parameters (k_a, m_EMD, c_cap, … and the vehicle speed).
+    controller : Controller
+        Resistance law (see :func:`model.controllers.controller_from_name`).
+    profile : RoadProfile
+        Road; passed at ``params.speed`` (time profiles are used as they are).
+    duration_s : float, optional
+        Simulated time [s]; default the whole profile. At most the profile's length.
+    time_step_s : float
+        Integration step h [s], 1e-5 ≤ h ≤ 1e-3 (default 2e-4).
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    ValueError
+        For a duration longer than the road (RoadProfileError), non-positive or over
+        :data:`MAX_DURATION_S`, or a step out of range.
+    """
+    available = profile.max_duration_s(params.speed)
+    duration = available if duration_s is None else float(duration_s)
+    if not (math.isfinite(duration) and duration > 0):
+        raise ValueError(f"duration = {duration_s!r} s is out of range: allowed > 0")
+    if duration > MAX_DURATION_S:
+        raise ValueError(
+            f"duration = {duration:g} s is out of range: allowed ≤ {MAX_DURATION_S:g} s"
+        )
+    if duration > available * (1 + 1e-9):
+        raise RoadProfileError(
+            f"road {profile.name!r} is too short: it covers {available:.3g} s at "
+            f"{params.speed:g} m/s, {duration:g} s requested"
+        )
+    if not (math.isfinite(time_step_s) and 1e-5 <= time_step_s <= 1e-3):
+        raise ValueError(f"time_step = {time_step_s!r} s is out of range: allowed 1e-5 … 1e-3 s")
+    n_steps = max(round(duration / time_step_s), 1)
+    h = duration / n_steps
+    t_half = np.arange(2 * n_steps + 1) * (0.5 * h)
+    zg_half = road_input(profile, params.speed)(t_half)
+    out = _run(h, n_steps, zg_half, _consts(params), controller.kind, controller.coeff_array())
+    if not np.all(np.isfinite(out[-1])):
+        raise FloatingPointError("the simulation diverged (non-finite state)")
+    col = np.ascontiguousarray(out.T)
+    return SimulationResult(
+        time_s=t_half[::2],
+        zg_m=zg_half[::2],
+        zs_m=col[_ZS],
+        zemd_m=col[_ZE],
+        zu_m=col[_ZU],
+        vs_m_s=col[_VS],
+        vemd_m_s=col[_VE],
+        vu_m_s=col[_VU],
+        body_acc_m_s2=col[_AS],
+        current_a=col[_I],
+        capacitor_v=col[_E],
+        resistance_ohm=col[_R],
+        regenerating=col[_MODE] > 0.5,
+        energy_mechanical_in_j=col[_WM],
+        energy_resistor_j=col[_WR],
+        energy_friction_j=col[_WF],
+        controller=controller.name,
+        params=params,
+        time_step_s=h,
+    )
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) the simulation loop for every controller."""
+    from model.controllers import CONTROLLER_NAMES, controller_from_name
+
+    params = SuspensionParams()
+    profile = RoadProfile(axis="time", x=np.array([0.0, 0.1]), elevation_m=np.array([0.0, 0.01]))
+    for name in CONTROLLER_NAMES:
+        simulate(params, controller_from_name(name, params), profile, 0.01)
