@@ -16,6 +16,7 @@ import numpy as np
 
 from model.params import PARAM_DESCRIPTIONS, PARAM_UNITS, SuspensionParams
 from model.road import ROAD_NAMES, RoadSpectrum, road_spectrum
+from model.scenario import Scenario, ScenarioError, load_scenario
 
 __all__ = ["main", "build_parser"]
 
@@ -41,8 +42,20 @@ def _parse_float(text: str, what: str) -> float:
     return value
 
 
-def params_from_args(sets: Sequence[str], speed_m_s: float | None) -> SuspensionParams:
-    """Build parameters from ``--set NAME=VALUE`` items and ``--speed`` (all SI)."""
+def load_scenario_arg(path: str | None) -> Scenario | None:
+    """The scenario of ``--scenario FILE``, or None."""
+    if path is None:
+        return None
+    try:
+        return load_scenario(path)
+    except ScenarioError as exc:
+        raise UsageError(f"--scenario {path!r}: {exc}") from None
+
+
+def params_from_args(
+    sets: Sequence[str], speed_m_s: float | None, base: SuspensionParams | None = None
+) -> SuspensionParams:
+    """Build parameters from ``--set NAME=VALUE`` items and ``--speed`` (all SI) over ``base``."""
     changes: dict[str, float] = {}
     for item in sets:
         name, sep, text = item.partition("=")
@@ -57,7 +70,7 @@ def params_from_args(sets: Sequence[str], speed_m_s: float | None) -> Suspension
             raise UsageError("speed given twice (--speed and --set speed=...): give it once")
         changes["speed"] = speed_m_s
     try:
-        return SuspensionParams(**changes)
+        return (base or SuspensionParams()).replace(**changes)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
 
@@ -117,6 +130,12 @@ def _add_param_options(p: argparse.ArgumentParser) -> None:
         type=_float_arg("--speed"),
         metavar="M_PER_S",
         help="vehicle speed [m/s] (default 20 = 72 km/h)",
+    )
+    p.add_argument(
+        "--scenario",
+        metavar="FILE",
+        help="start from a scenario JSON (downloaded from the dashboard); --set, --speed "
+        "and the other options given override it",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
 
@@ -182,17 +201,24 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _register_extra_commands(sub: Any) -> None:
     """Commands that live in their own modules (time-domain simulation, …)."""
-    try:
-        from app import cli_sim
-    except ImportError:  # pragma: no cover - during incremental development only
-        return
+    from app import cli_sim, reproduce
+
     cli_sim.register(sub, _add_param_options)
+    reproduce.register(sub)
 
 
 def _run_freq(args: argparse.Namespace) -> int:
     from model.spectral import default_display_grid, frequency_panel
 
-    params = params_from_args(args.set, args.speed)
+    scenario = load_scenario_arg(args.scenario)
+    params = params_from_args(args.set, args.speed, scenario.params if scenario else None)
+    if scenario is not None and args.road is None and args.csp is None:
+        if scenario.profile is not None:
+            raise UsageError(
+                f"--scenario {args.scenario!r} uses a measured road profile, which has no PSD: "
+                "give --road or --csp for the frequency domain"
+            )
+        args.road = scenario.road
     road = _road_from_args(args)
     freq_hz = default_display_grid() if args.freq_hz is None else _parse_freq_list(args.freq_hz)
     panel = frequency_panel(params, road, freq_hz=freq_hz)

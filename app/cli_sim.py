@@ -42,19 +42,19 @@ def register(sub: Any, add_param_options: Callable[[argparse.ArgumentParser], No
     )
     p.add_argument(
         "--controller",
-        default="passive",
+        default=None,
         metavar="NAME",
         help="resistance law: "
         + ", ".join(f"{n} = {CONTROLLER_LABELS[n]}" for n in CONTROLLER_NAMES)
-        + " (default passive)",
+        + " (default passive, or the scenario's)",
     )
     add_param_options(p)
     p.add_argument(
         "--road",
-        default="C",
+        default=None,
         metavar="NAME|PATH.csv",
         help=f"road: {', '.join(ROAD_NAMES)} (ISO 8608 synthesis) or a CSV file with header "
-        "distance_m,elevation_m or time_s,elevation_m (default C)",
+        "distance_m,elevation_m or time_s,elevation_m (default C, or the scenario's)",
     )
     p.add_argument(
         "--duration",
@@ -62,11 +62,13 @@ def register(sub: Any, add_param_options: Callable[[argparse.ArgumentParser], No
         metavar="S",
         help=f"simulated time [s] (default {DEFAULT_DURATION_S:g}, or the CSV's length)",
     )
-    p.add_argument("--seed", type=int, default=0, help="seed of the synthesised road (default 0)")
+    p.add_argument(
+        "--seed", type=int, default=None, help="seed of the synthesised road (default 0)"
+    )
     p.add_argument(
         "--settle",
         type=_float_arg("--settle"),
-        default=1.0,
+        default=None,
         metavar="S",
         help="settling time excluded from RI, MST, MTD [s] (default 1)",
     )
@@ -80,34 +82,42 @@ def register(sub: Any, add_param_options: Callable[[argparse.ArgumentParser], No
 
 def run_sim(args: argparse.Namespace) -> int:
     """Run ``emd-lab sim`` (raises app.cli.UsageError on bad input)."""
-    from app.cli import UsageError, params_from_args
+    from app.cli import UsageError, load_scenario_arg, params_from_args
     from model.controllers import controller_from_name
     from model.road import road_spectrum
     from model.road_profile import RoadProfileError, iso_profile_for_run, load_profile_csv
+    from model.scenario import Scenario
     from model.sim_metrics import simulation_metrics
     from model.simulation import simulate
 
-    params = params_from_args(args.set, args.speed)
+    scenario = load_scenario_arg(args.scenario) or Scenario()
+    params = params_from_args(args.set, args.speed, scenario.params)
     try:
-        controller = controller_from_name(args.controller, params)
+        controller = controller_from_name(args.controller or scenario.controller, params)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
-    if args.seed < 0:
-        raise UsageError(f"--seed = {args.seed} is out of range: allowed ≥ 0")
-    is_csv = args.road.lower().endswith(".csv") or os.path.sep in args.road
+    seed = scenario.seed if args.seed is None else args.seed
+    settle = scenario.settle_s if args.settle is None else args.settle
+    if seed < 0:
+        raise UsageError(f"--seed = {seed} is out of range: allowed ≥ 0")
+    road = args.road
+    if road is None and scenario.profile is None:
+        road = scenario.road
+    is_csv = road is not None and (road.lower().endswith(".csv") or os.path.sep in road)
     try:
-        if is_csv:
-            profile = load_profile_csv(args.road)
+        if road is None:  # the scenario's stored profile
+            profile = scenario.profile
+            duration = scenario.duration_s if args.duration is None else args.duration
+        elif is_csv:
+            profile = load_profile_csv(road)
             duration = args.duration
         else:
-            duration = DEFAULT_DURATION_S if args.duration is None else args.duration
+            duration = scenario.duration_s if args.duration is None else args.duration
             if duration <= 0:
                 raise UsageError(f"--duration = {duration:g} s is out of range: allowed > 0")
-            profile = iso_profile_for_run(
-                road_spectrum(args.road), params.speed, duration, args.seed
-            )
+            profile = iso_profile_for_run(road_spectrum(road), params.speed, duration, seed)
         result = simulate(params, controller, profile, duration)
-        metrics = simulation_metrics(result, args.settle)
+        metrics = simulation_metrics(result, settle)
     except (RoadProfileError, ValueError, FloatingPointError) as exc:
         raise UsageError(str(exc)) from None
     if args.out:

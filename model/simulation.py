@@ -118,7 +118,7 @@ def _derivatives(y, zg, r, mode, sgn, c, dy):  # pragma: no cover - compiled
 @njit(cache=True)
 def _run(h, n_steps, zg_half, consts, kind, coeffs):  # pragma: no cover - compiled
     """Integrate ``n_steps`` steps of size ``h``; ``zg_half`` holds z_g every h/2."""
-    out = np.zeros((n_steps + 1, _N_OUT))
+    out = np.zeros((_N_OUT, n_steps + 1))
     y = np.zeros(_N_STATE)
     ya = np.zeros(_N_STATE)
     yb = np.zeros(_N_STATE)
@@ -128,6 +128,8 @@ def _run(h, n_steps, zg_half, consts, kind, coeffs):  # pragma: no cover - compi
     kb = np.zeros(_N_STATE)
     kc = np.zeros(_N_STATE)
     phi, li = consts[6], consts[9]
+    r_prev = -1.0
+    e_half = e_full = g_half = f1 = f2 = f3 = 0.0
     for n in range(n_steps + 1):
         vs, ve, vu, i, e = y[3], y[4], y[5], y[6], y[7]
         v = vs - ve
@@ -135,31 +137,31 @@ def _run(h, n_steps, zg_half, consts, kind, coeffs):  # pragma: no cover - compi
         mode = 1.0 if (phi * abs(v) >= e and i * sgn >= 0.0) else 0.0
         r = controller_resistance(kind, coeffs, vs, vu)
         acc_s = _derivatives(y, zg_half[2 * n], r, mode, sgn, consts, ku)
-        row = out[n]
         for j in range(_N_STATE):
-            row[j] = y[j]
-        row[_AS] = acc_s
-        row[_R] = r
-        row[_MODE] = mode
+            out[j, n] = y[j]
+        out[_AS, n] = acc_s
+        out[_R, n] = r
+        out[_MODE, n] = mode
         if n == n_steps:
             break
-        # ETDRK4 (Cox-Matthews); linear coefficient −a on the current only.
-        z = -(r / li) * h
-        e_half = math.exp(0.5 * z)
-        e_full = e_half * e_half
-        p1h = _phi_functions(0.5 * z)[0]
-        p1, p2, p3 = _phi_functions(z)
-        g_half = 0.5 * h * p1h
-        f1 = h * (p1 - 3.0 * p2 + 4.0 * p3)
-        f2 = h * (2.0 * p2 - 4.0 * p3)
-        f3 = h * (4.0 * p3 - p2)
+        if r != r_prev:  # ETDRK4 (Cox-Matthews) coefficients of the coil's linear term −(R/L)
+            z = -(r / li) * h
+            e_half = math.exp(0.5 * z)
+            e_full = e_half * e_half
+            g_half = 0.5 * h * _phi_functions(0.5 * z)[0]
+            p1, p2, p3 = _phi_functions(z)
+            f1 = h * (p1 - 3.0 * p2 + 4.0 * p3)
+            f2 = h * (2.0 * p2 - 4.0 * p3)
+            f3 = h * (4.0 * p3 - p2)
+            r_prev = r
+        i0 = y[6]
         for j in range(_N_STATE):
             ya[j] = y[j] + 0.5 * h * ku[j]
-        ya[6] = e_half * y[6] + g_half * ku[6]
+        ya[6] = e_half * i0 + g_half * ku[6]
         _derivatives(ya, zg_half[2 * n + 1], r, mode, sgn, consts, ka_)
         for j in range(_N_STATE):
             yb[j] = y[j] + 0.5 * h * ka_[j]
-        yb[6] = e_half * y[6] + g_half * ka_[6]
+        yb[6] = e_half * i0 + g_half * ka_[6]
         _derivatives(yb, zg_half[2 * n + 1], r, mode, sgn, consts, kb)
         for j in range(_N_STATE):
             yc[j] = y[j] + h * kb[j]
@@ -167,7 +169,7 @@ def _run(h, n_steps, zg_half, consts, kind, coeffs):  # pragma: no cover - compi
         _derivatives(yc, zg_half[2 * n + 2], r, mode, sgn, consts, kc)
         for j in range(_N_STATE):
             y[j] += h / 6.0 * (ku[j] + 2.0 * ka_[j] + 2.0 * kb[j] + kc[j])
-        y[6] = e_full * out[n, 6] + f1 * ku[6] + f2 * (ka_[6] + kb[6]) + f3 * kc[6]
+        y[6] = e_full * i0 + f1 * ku[6] + f2 * (ka_[6] + kb[6]) + f3 * kc[6]
         if y[7] < 0.0:  # the rectifier cannot charge the capacitor in reverse
             y[7] = 0.0
     return out
@@ -332,9 +334,9 @@ def simulate(
     t_half = np.arange(2 * n_steps + 1) * (0.5 * h)
     zg_half = road_input(profile, params.speed)(t_half)
     out = _run(h, n_steps, zg_half, _consts(params), controller.kind, controller.coeff_array())
-    if not np.all(np.isfinite(out[-1])):
+    if not np.all(np.isfinite(out[:, -1])):
         raise FloatingPointError("the simulation diverged (non-finite state)")
-    col = np.ascontiguousarray(out.T)
+    col = out
     return SimulationResult(
         time_s=t_half[::2],
         zg_m=zg_half[::2],

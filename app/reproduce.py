@@ -1,0 +1,138 @@
+"""``emd-lab reproduce``: regenerate the paper's Figs. 4–9 and 13–18 and judge its claims."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import sys
+import time
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from model.claims import Claim, evaluate_claims
+from model.paper import Table, frequency_sweeps, plan, time_comparison
+
+__all__ = ["register", "reproduce", "write_table", "read_table", "claims_markdown"]
+
+
+def register(sub: Any) -> None:
+    """Add the ``reproduce`` sub-command to the ``emd-lab`` parser."""
+    p = sub.add_parser(
+        "reproduce",
+        help="regenerate the paper's figures (HTML, PNG, CSV) and a claims report",
+        description="Compute the data of Figs. 4–9 (PEMSS sweeps over R and L_i on the smooth "
+        "highway) and Figs. 13–18 (PEMSS, SAEMSS-A for α = 0 … 1, SAEMSS-B on ISO B, C, D at "
+        "36 and 72 km/h, 3 seeds each); write figNN.html/.png/.csv, runs.csv and claims.md.",
+    )
+    p.add_argument("--out", default="reproduce-out", metavar="DIR", help="output folder")
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="coarser sweeps and 6 s records (every condition and seed kept)",
+    )
+    p.set_defaults(handler=_run)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from app.cli import UsageError
+
+    try:
+        os.makedirs(args.out, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"--out {args.out!r}: {exc.strerror}") from None
+    reproduce(args.out, quick=args.quick)
+    return 0
+
+
+def write_table(path: str, table: Table) -> None:
+    """Write a table (dict of equal-length columns) as CSV with a header row."""
+    cols = list(table)
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(cols)
+        for row in zip(*(table[c].tolist() for c in cols), strict=True):
+            w.writerow([f"{v:.10g}" if isinstance(v, float) else v for v in row])
+
+
+def read_table(path: str) -> Table:
+    """Read a CSV written by :func:`write_table`; numeric columns become float arrays."""
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    header, body = rows[0], rows[1:]
+    out: Table = {}
+    for k, name in enumerate(header):
+        col = [r[k] for r in body]
+        try:
+            out[name] = np.array([float(v) for v in col])
+        except ValueError:
+            out[name] = np.array(col)
+    return out
+
+
+def claims_markdown(claims: Sequence[Claim], conditions: str) -> str:
+    """The claims report: one table row per claim with verdict, share and numbers."""
+    lines = [
+        "# Claims of the paper, checked against the model",
+        "",
+        conditions,
+        "",
+        "Verdict: *holds* when every comparison agrees with the claim, *partly* when at least "
+        "half do, *does not hold* otherwise. Computed by `emd-lab reproduce` from the CSV "
+        "files beside this report.",
+        "",
+        "| claim | statement | verdict | share agreeing | numbers | conditions |",
+        "|---|---|---|---|---|---|",
+    ]
+    for c in claims:
+        cells = (c.key, c.text, f"**{c.verdict}**", f"{c.share:.0%}", c.evidence, c.conditions)
+        lines.append("| " + " | ".join(s.replace("|", "\\|") for s in cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def reproduce(out_dir: str, quick: bool = False) -> list[Claim]:
+    """Run the experiments, write every figure (HTML, PNG, CSV), runs.csv and claims.md.
+
+    Returns the claims, as also written to ``claims.md``.
+    """
+    from tqdm import tqdm
+
+    from app.paper_figures import paper_figures, to_plotly, write_png
+
+    t0 = time.perf_counter()
+    exp = plan(quick)
+    n_figs = 12
+    total = 1 + exp.n_time_runs + n_figs
+    with tqdm(total=total, desc="reproduce", unit="step", file=sys.stderr) as bar:
+        sweeps = frequency_sweeps(exp)
+        bar.update(1)
+        runs, psds, voltage = time_comparison(exp, progress=bar.update)
+        write_table(os.path.join(out_dir, "sweep_R.csv"), sweeps["R"])
+        write_table(os.path.join(out_dir, "sweep_Li.csv"), sweeps["Li"])
+        write_table(os.path.join(out_dir, "runs.csv"), runs)
+        for spec in paper_figures(sweeps, runs, psds, voltage):
+            base = os.path.join(out_dir, spec.key)
+            write_table(base + ".csv", spec.data)
+            to_plotly(spec).write_html(base + ".html", include_plotlyjs="directory")
+            write_png(spec, base + ".png")
+            bar.update(1)
+    claims = evaluate_claims(sweeps["R"], sweeps["Li"], runs)
+    conditions = (
+        f"Conditions: Figs. 4–9 on the smooth highway (C_sp = 4.8e-7, N = 2.1) at "
+        f"{', '.join(f'{v * 3.6:g}' for v in exp.sweep_speeds_m_s)} km/h; Figs. 13–18 on ISO "
+        f"8608 classes {', '.join(exp.roads)} at "
+        f"{', '.join(f'{v * 3.6:g}' for v in exp.time_speeds_m_s)} km/h, seeds "
+        f"{', '.join(map(str, exp.seeds))}, {exp.duration_s:g} s records (metrics after "
+        f"{exp.settle_s:g} s), paper parameters (k_a = 200 kN/m, L_i = 2 mH, c_cap = 10 F, "
+        f"R_min = 1.16 Ω, R_max = 5.5 Ω, R_c = 1.5 Ω; PEMSS R = 5.5 Ω)"
+        + (" — quick mode." if quick else ".")
+    )
+    with open(os.path.join(out_dir, "claims.md"), "w") as fh:
+        fh.write(claims_markdown(claims, conditions))
+    elapsed = time.perf_counter() - t0
+    print(f"wrote {n_figs} figures, runs.csv and claims.md to {out_dir} in {elapsed:.1f} s")
+    for c in claims:
+        print(f"  {c.key:<4} {c.verdict:<14} {c.text}")
+    return claims
