@@ -1,0 +1,173 @@
+"""SuspensionParams: defaults (paper Table 1 / MODEL.md §1) and validation messages."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import pytest
+
+from model.params import PARAM_DESCRIPTIONS, PARAM_UNITS, SuspensionParams
+
+# MODEL.md §1, typed in from the table (not read from the code).
+TABLE_DEFAULTS = {
+    "ms": 344.0,
+    "mu": 40.0,
+    "ks": 20053.0,
+    "kt": 182087.0,
+    "phi": 66.0,
+    "Ie": 18.0,
+    "ce": 20.0,
+    "R": 5.5,
+    "Li": 0.002,
+    "m_emd": 10.0,
+    "ka": 200000.0,
+    "c_cap": 10.0,
+    "R_min": 1.16,
+    "R_max": 5.5,
+    "R_c": 1.5,
+    "alpha": 0.2,
+    "speed": 20.0,
+}
+
+STRICTLY_POSITIVE = [
+    "ms",
+    "mu",
+    "ks",
+    "kt",
+    "phi",
+    "Ie",
+    "R",
+    "Li",
+    "m_emd",
+    "ka",
+    "c_cap",
+    "R_min",
+    "R_max",
+    "speed",
+]
+
+
+def test_defaults_are_the_table() -> None:
+    p = SuspensionParams()
+    assert p.as_dict() == TABLE_DEFAULTS
+    assert p.unsprung_mass_passive == 50.0
+    assert set(PARAM_UNITS) == set(TABLE_DEFAULTS) == set(PARAM_DESCRIPTIONS)
+
+
+def test_values_are_stored_as_float_and_frozen() -> None:
+    p = SuspensionParams(ms=300, speed=25)
+    assert type(p.ms) is float and p.ms == 300.0
+    assert type(p.speed) is float
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        p.ms = 1.0  # type: ignore[misc]
+
+
+@pytest.mark.parametrize("name", list(TABLE_DEFAULTS))
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_non_finite_rejected(name: str, bad: float) -> None:
+    with pytest.raises(ValueError) as info:
+        SuspensionParams(**{name: bad})
+    msg = str(info.value)
+    assert msg.startswith(name + " ")
+    assert str(bad) in msg  # "nan", "inf", "-inf"
+    assert "finite" in msg  # the allowed range: finite numbers
+
+
+@pytest.mark.parametrize("name", list(TABLE_DEFAULTS))
+@pytest.mark.parametrize("bad", ["5", None, True, [1.0], 1j])
+def test_non_numbers_rejected(name: str, bad: object) -> None:
+    with pytest.raises(ValueError) as info:
+        SuspensionParams(**{name: bad})
+    msg = str(info.value)
+    assert msg.startswith(name + " ")
+    assert repr(bad) in msg
+    assert "must be a number" in msg
+
+
+@pytest.mark.parametrize("name", STRICTLY_POSITIVE)
+@pytest.mark.parametrize("bad", [0.0, -2.5])
+def test_non_positive_rejected(name: str, bad: float) -> None:
+    changes: dict[str, float] = {name: bad}
+    with pytest.raises(ValueError) as info:
+        SuspensionParams(**changes)
+    msg = str(info.value)
+    assert msg.startswith(f"{name} = {bad:g} {PARAM_UNITS[name]}")
+    assert "allowed > 0" in msg
+
+
+def test_small_positive_values_accepted() -> None:
+    # Only the sign matters for the strictly positive ones (R_min/R_max/R_c kept ordered).
+    small = {n: 1e-9 for n in STRICTLY_POSITIVE if n not in ("R_min", "R_max")}
+    p = SuspensionParams(**small, ce=0.0)
+    assert p.ce == 0.0 and p.R == 1e-9
+
+
+def test_negative_ce_rejected_zero_allowed() -> None:
+    assert SuspensionParams(ce=0.0).ce == 0.0
+    with pytest.raises(ValueError) as info:
+        SuspensionParams(ce=-0.1)
+    msg = str(info.value)
+    assert msg.startswith("ce = -0.1 N s/m")
+    assert "allowed ≥ 0" in msg
+
+
+@pytest.mark.parametrize(("r_min", "r_max"), [(5.5, 5.5), (6.0, 5.5), (1.16, 1.0)])
+def test_r_min_must_be_below_r_max(r_min: float, r_max: float) -> None:
+    with pytest.raises(ValueError) as info:
+        SuspensionParams(R_min=r_min, R_max=r_max)
+    msg = str(info.value)
+    assert msg.startswith(f"R_min = {r_min:g} Ω")
+    assert f"R_min < R_max = {r_max:g} Ω" in msg
+
+
+@pytest.mark.parametrize("r_c", [1.16, 1.0, 5.5, 7.0])
+def test_r_c_must_lie_strictly_inside(r_c: float) -> None:
+    with pytest.raises(ValueError) as info:
+        SuspensionParams(R_c=r_c)
+    msg = str(info.value)
+    assert msg.startswith(f"R_c = {r_c:g} Ω")
+    assert "1.16 Ω < R_c < 5.5 Ω" in msg
+
+
+def test_r_c_range_follows_r_min_r_max() -> None:
+    assert SuspensionParams(R_min=0.5, R_max=10.0, R_c=8.0).R_c == 8.0
+    with pytest.raises(ValueError, match=r"2 Ω < R_c < 3 Ω"):
+        SuspensionParams(R_min=2.0, R_max=3.0, R_c=1.5)
+
+
+@pytest.mark.parametrize("alpha", [-0.01, 1.01, 5.0])
+def test_alpha_outside_unit_interval(alpha: float) -> None:
+    with pytest.raises(ValueError) as info:
+        SuspensionParams(alpha=alpha)
+    msg = str(info.value)
+    assert msg.startswith(f"alpha = {alpha:g}")
+    assert "0 ≤ alpha ≤ 1" in msg
+
+
+@pytest.mark.parametrize("alpha", [0.0, 1.0, 0.5])
+def test_alpha_bounds_inclusive(alpha: float) -> None:
+    assert SuspensionParams(alpha=alpha).alpha == alpha
+
+
+def test_replace_revalidates_and_keeps_others() -> None:
+    p = SuspensionParams()
+    q = p.replace(R=30, Li=0.05)
+    assert (q.R, q.Li, q.ms) == (30.0, 0.05, 344.0)
+    assert p.R == 5.5  # original untouched
+    with pytest.raises(ValueError, match=r"^R = -1 Ω is out of range"):
+        p.replace(R=-1.0)
+
+
+def test_replace_unknown_name_raises() -> None:
+    with pytest.raises(ValueError) as info:
+        SuspensionParams().replace(Rx=1.0, mass=3.0)
+    msg = str(info.value)
+    assert "unknown parameter" in msg
+    assert "Rx" in msg and "mass" in msg
+    assert "allowed: ms, mu" in msg
+
+
+def test_unknown_keyword_in_constructor_raises() -> None:
+    with pytest.raises(TypeError):
+        SuspensionParams(Rx=1.0)  # type: ignore[call-arg]
