@@ -221,7 +221,10 @@ def _run_freq(args: argparse.Namespace) -> int:
         args.road = scenario.road
     road = _road_from_args(args)
     freq_hz = default_display_grid() if args.freq_hz is None else _parse_freq_list(args.freq_hz)
-    panel = frequency_panel(params, road, freq_hz=freq_hz)
+    try:
+        panel = frequency_panel(params, road, freq_hz=freq_hz)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
     resp = panel.response
     if args.json:
         out = {

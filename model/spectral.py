@@ -39,7 +39,7 @@ _RI_POINTS = 4001  # odd, for Simpson's rule on ln f
 _PEAK_BAND_HZ = (0.01, 500.0)
 _PEAK_POINTS = 1500
 _REFINE_POINTS = 41
-_REFINE_ROUNDS = 3
+_REFINE_ROUNDS = 2
 
 
 def default_display_grid(n: int = 500) -> NDArray[np.float64]:
@@ -137,18 +137,19 @@ def psd_peaks(
         frequencies where they occur, ``peak_freq_suspension_travel_hz`` and
         ``peak_freq_tyre_deflection_hz`` [Hz]. Arrays have the broadcast shape of R and Li.
     """
-    f = np.geomspace(*_PEAK_BAND_HZ, _PEAK_POINTS)
-    resp = frequency_response(params, f, R=R, Li=Li)
-    road_psd = road.psd_omega(resp.omega, speed_m_s)
+    f = _peak_grid()
+    log_f = np.log(f)
+    poly = transfer_polynomials(params, R=R, Li=Li)
+    s = 2j * np.pi * f
+    den = polyval_last_axis(poly.den, s)
+    road_psd = road.psd_omega(2.0 * np.pi * f, speed_m_s)
     out: dict[str, NDArray[np.float64]] = {}
-    for key, h, index in (("suspension_travel", resp.h2, 2), ("tyre_deflection", resp.h3, 3)):
+    for key, num in (("suspension_travel", poly.num_h2), ("tyre_deflection", poly.num_h3)):
+        h = polyval_last_axis(num, s) / den
         k = np.clip(np.argmax(np.abs(h) ** 2 * road_psd, axis=-1), 1, _PEAK_POINTS - 2)
-        log_f = np.log(f)
 
-        def log_psd(x: NDArray[np.float64], index: int = index) -> NDArray[np.float64]:
-            shape = x.shape
-            flat = x.reshape((*shape[:-1], -1))
-            return _log_psd_at(params, road, speed_m_s, R, Li, flat, index).reshape(shape)
+        def log_psd(x: NDArray[np.float64], num: NDArray = num) -> NDArray[np.float64]:
+            return _log_psd_at(poly.den, num, road, speed_m_s, x)
 
         x_peak, y_peak = _refine_peak(log_f[k - 1], log_f[k + 1], log_psd)
         out[f"max_psd_{key}"] = np.exp(y_peak)
@@ -156,20 +157,23 @@ def psd_peaks(
     return out
 
 
+@lru_cache(maxsize=1)
+def _peak_grid() -> NDArray[np.float64]:
+    f = np.geomspace(*_PEAK_BAND_HZ, _PEAK_POINTS)
+    f.setflags(write=False)
+    return f
+
+
 def _log_psd_at(
-    params: SuspensionParams,
+    den: NDArray[np.float64],
+    num: NDArray[np.float64],
     road: RoadSpectrum,
     speed_m_s: float,
-    R: ArrayLike | None,
-    Li: ArrayLike | None,
     log_f: NDArray[np.float64],
-    index: int,
 ) -> NDArray[np.float64]:
-    """ln of the travel (index 2) or tyre (index 3) PSD at per-row frequencies ``exp(log_f)``."""
-    poly = transfer_polynomials(params, R=R, Li=Li)
-    num = poly.num_h2 if index == 2 else poly.num_h3
+    """ln of |num/den|²·G_zg at frequencies ``exp(log_f)`` (rows broadcast with the polynomials)."""
     omega = 2.0 * np.pi * np.exp(log_f)
-    h = polyval_last_axis(num, 1j * omega) / polyval_last_axis(poly.den, 1j * omega)
+    h = polyval_last_axis(num, 1j * omega) / polyval_last_axis(den, 1j * omega)
     return np.log(np.abs(h) ** 2 * road.psd_omega(omega, speed_m_s))
 
 
@@ -229,16 +233,24 @@ def frequency_panel(
     """
     v = params.speed if speed_m_s is None else float(speed_m_s)
     f = default_display_grid() if freq_hz is None else freq_hz
-    resp = frequency_response(params, f)
-    road_psd = road.psd_omega(resp.omega, v)
-    peaks = psd_peaks(params, road, v)
+    with np.errstate(all="ignore"):  # overflow is reported below, not warned about
+        resp = frequency_response(params, f)
+        road_psd = road.psd_omega(resp.omega, v)
+        peaks = psd_peaks(params, road, v)
+        ri = float(ride_index(params, road, v))
+    numbers = [resp.h1, resp.h2, resp.h3, road_psd, ri, *peaks.values()]
+    if not all(np.all(np.isfinite(x)) for x in numbers):
+        raise ValueError(
+            "the model gives non-finite values for these inputs (overflow): allowed are "
+            "parameters, speeds and frequencies of physically plausible size"
+        )
     return FrequencyPanel(
         response=resp,
         road_psd=road_psd,
         psd_body_acceleration=np.abs(resp.h1) ** 2 * road_psd,
         psd_suspension_travel=np.abs(resp.h2) ** 2 * road_psd,
         psd_tyre_deflection=np.abs(resp.h3) ** 2 * road_psd,
-        ride_index_m_s2=float(ride_index(params, road, v)),
+        ride_index_m_s2=ri,
         **{k: float(val) for k, val in peaks.items()},
     )
 

@@ -186,23 +186,18 @@ def test_bad_input_exit_2_one_line(
     assert needle in err
 
 
-@pytest.mark.filterwarnings("ignore::RuntimeWarning")
-@pytest.mark.xfail(
-    strict=True,
-    raises=ValueError,
-    reason="known gap: inputs that pass validation but overflow the model (1e100 Hz, 1e300 m/s,"
-    " ms=1e300) end in a ValueError traceback from json.dumps(allow_nan=False)",
-)
 @pytest.mark.parametrize(
     "argv", [["--freq-hz", "1e100"], ["--speed", "1e300"], ["--set", "ms=1e300"]]
 )
 def test_overflowing_input_is_reported_not_raised(
     argv: list[str], capsys: pytest.CaptureFixture[str]
 ) -> None:
-    code, _, err = run(["freq", "--json", *argv], capsys)
+    code, out, err = run(["freq", "--json", *argv], capsys)
     assert code in (0, 2)
     if code == 2:
-        assert err.count("\n") == 1
+        assert err.count("\n") == 1 and "non-finite" in err and "Traceback" not in err
+    else:
+        assert "NaN" not in out and "Infinity" not in out
 
 
 # --------------------------------------------------------------------------- help
