@@ -1,0 +1,450 @@
+"""Plotly figures and text readouts of the dashboard, built from model results.
+
+Display edge: SI values from the model are converted here (Hz, dB, degrees, mm, km/h). Figures
+are assembled as plain dicts with float32 arrays packed base64 (as plotly does) on a prebuilt
+layout, and serialised directly (:class:`PrebuiltFigure`): ``make_subplots`` and plotly's
+validation would cost 10–30 ms per update.
+
+Every figure's ``layout.meta`` carries ``{"kind": ..., "gen": ...}``: the kind names the plot
+(``bode``, ``psd``, ``voltage``) and ``gen`` the recompute generation that produced it, so the
+browser tests and the benchmark can tell when an update has been drawn.
+"""
+
+from __future__ import annotations
+
+import base64
+import copy
+import json
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import plotly.graph_objects as go
+from numpy.typing import ArrayLike
+
+from app.compute import ControllerRun, FrequencyOutputs, TimeOutputs
+from model.controllers import CONTROLLER_NAMES
+
+__all__ = [
+    "FREQ_RANGE_HZ",
+    "STRATEGY_COLORS",
+    "COMFORT_BANDS",
+    "comfort_band",
+    "bode_figure",
+    "psd_figure",
+    "voltage_figure",
+    "metrics_markdown",
+    "empty_figure",
+    "PrebuiltFigure",
+]
+
+FREQ_RANGE_HZ = (0.1, 100.0)
+STRATEGY_COLORS = {"passive": "#7f7f7f", "hybrid": "#1f77b4", "skyhook": "#d62728"}
+SHORT_LABELS = {"passive": "PEMSS", "hybrid": "SAEMSS-A", "skyhook": "SAEMSS-B"}
+_H_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c")
+_MAX_PLOT_POINTS = 2000
+
+COMFORT_BANDS: tuple[tuple[float, float, str], ...] = (
+    (0.0, 0.315, "not uncomfortable"),
+    (0.315, 0.63, "a little uncomfortable"),
+    (0.5, 1.0, "fairly uncomfortable"),
+    (0.8, 1.6, "uncomfortable"),
+    (1.25, 2.5, "very uncomfortable"),
+    (2.0, math.inf, "extremely uncomfortable"),
+)
+"""ISO 2631-1:1997 Annex C.2.3: comfort reactions to a weighted r.m.s. acceleration [m/s²]
+(the bands overlap on purpose)."""
+
+
+def comfort_band(ri_m_s2: float) -> str:
+    """ISO 2631-1 comfort reaction(s) for a ride index RI [m/s²], e.g. "a little uncomfortable".
+
+    Where the standard's bands overlap both are named ("a little / fairly uncomfortable").
+    """
+    names = [name for lo, hi, name in COMFORT_BANDS if lo <= ri_m_s2 < hi]
+    if len(names) == 1:
+        return names[0]
+    first, second = names[0], names[-1]
+    return f"{first.removesuffix(' uncomfortable')} / {second}"
+
+
+def _f32(values: ArrayLike) -> np.ndarray:
+    return np.ascontiguousarray(np.asarray(values, dtype=np.float32))
+
+
+def _font() -> dict[str, Any]:
+    return {"size": 10}
+
+
+def _base_layout(kind: str, title: str) -> dict[str, Any]:
+    return {
+        "title": {"text": title, "font": {"size": 12}, "x": 0.02, "xanchor": "left"},
+        "paper_bgcolor": "white",
+        "plot_bgcolor": "white",
+        "font": _font(),
+        "margin": {"l": 55, "r": 10, "t": 30, "b": 40},
+        "legend": {"orientation": "h", "y": -0.12, "x": 0, "font": {"size": 9}},
+        "hovermode": "x unified",
+        "meta": {"kind": kind, "gen": 0},
+    }
+
+
+def _log_x(anchor: str, title: str | None = None, **extra: Any) -> dict[str, Any]:
+    axis: dict[str, Any] = {
+        "type": "log",
+        "range": [math.log10(FREQ_RANGE_HZ[0]), math.log10(FREQ_RANGE_HZ[1])],
+        "anchor": anchor,
+        "showgrid": True,
+        **extra,
+    }
+    if title:
+        axis["title"] = {"text": title, "standoff": 2}
+    return axis
+
+
+_BODE_LAYOUT: dict[str, Any] = {
+    **_base_layout("bode", "Bode — passive EMD (PEMSS): H1, H2, H3"),
+    "xaxis": _log_x("y", showticklabels=False),
+    "xaxis2": _log_x("y2", "frequency [Hz]", matches="x"),
+    "yaxis": {"domain": [0.53, 1.0], "title": {"text": "magnitude [dB]"}},
+    "yaxis2": {
+        "domain": [0.0, 0.47],
+        "title": {"text": "phase [°]"},
+        "range": [-200, 200],
+        "tickvals": [-180, -90, 0, 90, 180],
+    },
+    "legend": {"orientation": "h", "y": -0.2, "x": 0, "font": {"size": 9}},
+}
+
+_PSD_PANELS = (
+    ("road input z_g [m²/(rad/s)]", "x", "y"),
+    ("body acceleration [(m/s²)²/(rad/s)]", "x2", "y2"),
+    ("suspension travel [m²/(rad/s)]", "x3", "y3"),
+    ("tyre deflection [m²/(rad/s)]", "x4", "y4"),
+)
+
+
+def _psd_layout() -> dict[str, Any]:
+    layout = _base_layout("psd", "PSDs: analytic PEMSS (solid) vs Welch of the simulation (dots)")
+    domains_x = ([0.0, 0.46], [0.56, 1.0])
+    domains_y = ([0.58, 0.94], [0.06, 0.42])
+    annotations = []
+    for k, (label, xa, ya) in enumerate(_PSD_PANELS):
+        row, col = divmod(k, 2)
+        xkey = "xaxis" if xa == "x" else f"xaxis{xa[1:]}"
+        ykey = "yaxis" if ya == "y" else f"yaxis{ya[1:]}"
+        layout[xkey] = _log_x(ya, "frequency [Hz]" if row == 1 else None, domain=domains_x[col])
+        layout[ykey] = {
+            "type": "log",
+            "anchor": xa,
+            "domain": domains_y[row],
+            "exponentformat": "power",
+            "showexponent": "all",
+        }
+        annotations.append(
+            {
+                "text": label,
+                "xref": "paper",
+                "yref": "paper",
+                "x": domains_x[col][0],
+                "y": domains_y[row][1] + 0.005,
+                "xanchor": "left",
+                "yanchor": "bottom",
+                "showarrow": False,
+                "font": {"size": 9},
+            }
+        )
+    layout["annotations"] = annotations
+    layout["margin"] = {"l": 50, "r": 10, "t": 30, "b": 35}
+    layout["legend"] = {"orientation": "h", "y": -0.14, "x": 0, "font": {"size": 9}}
+    return layout
+
+
+_PSD_LAYOUT = _psd_layout()
+
+_VOLTAGE_LAYOUT: dict[str, Any] = {
+    **_base_layout("voltage", "Capacitor voltage E(t): PEMSS / SAEMSS-A / SAEMSS-B"),
+    "xaxis": {"title": {"text": "time [s]", "standoff": 2}, "showgrid": True},
+    "yaxis": {"title": {"text": "E [V]"}, "rangemode": "tozero"},
+}
+
+
+def _layout(template: Mapping[str, Any], gen: int) -> dict[str, Any]:
+    layout = copy.deepcopy(dict(template))
+    layout["meta"]["gen"] = int(gen)
+    return layout
+
+
+def _encode(obj: Any) -> Any:
+    """Numpy arrays → plotly.js typed-array specs (base64), recursively."""
+    if isinstance(obj, np.ndarray):
+        return {"dtype": _DTYPES[obj.dtype.str[1:]], "bdata": base64.b64encode(obj).decode()}
+    if isinstance(obj, dict):
+        return {k: _encode(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_encode(v) for v in obj]
+    return obj
+
+
+_DTYPES = {"f4": "f4", "f8": "f8", "i4": "i4", "u1": "u1"}
+
+
+class PrebuiltFigure(go.Figure):
+    """A ``go.Figure`` whose JSON is built directly from a dict, skipping validation.
+
+    viser sends ``figure.to_json()``; plotly's validation of ~10 traces costs 10–20 ms per
+    update, while this costs well under 1 ms. The dict is the plotly.js figure schema; numpy
+    arrays are packed base64 like plotly does. ``spec`` keeps the (encoded) dict for tests.
+    """
+
+    def __init__(self, spec: dict[str, Any]) -> None:
+        super().__init__()
+        self._spec = _encode(spec)
+        self._json = json.dumps(self._spec, separators=(",", ":"), allow_nan=False)
+
+    @property
+    def spec(self) -> dict[str, Any]:
+        """The figure as a plotly.js dict (arrays as typed-array specs)."""
+        return self._spec
+
+    def to_json(self, *args: Any, **kwargs: Any) -> str:
+        """The figure's JSON (plotly.js schema)."""
+        return self._json
+
+
+def _figure(data: list[dict[str, Any]], layout: dict[str, Any]) -> PrebuiltFigure:
+    return PrebuiltFigure({"data": data, "layout": layout})
+
+
+def empty_figure(kind: str, message: str = "computing…") -> PrebuiltFigure:
+    """Placeholder shown until the first result lands."""
+    template = {"bode": _BODE_LAYOUT, "psd": _PSD_LAYOUT, "voltage": _VOLTAGE_LAYOUT}[kind]
+    layout = _layout(template, 0)
+    layout["annotations"] = [
+        *layout.get("annotations", []),
+        {
+            "text": message,
+            "xref": "paper",
+            "yref": "paper",
+            "x": 0.5,
+            "y": 0.5,
+            "showarrow": False,
+            "font": {"size": 12, "color": "#888"},
+        },
+    ]
+    return _figure([], layout)
+
+
+def bode_figure(freq: FrequencyOutputs, gen: int = 0) -> PrebuiltFigure:
+    """Magnitude [dB] and phase [°] of H1 (re 1 s⁻²), H2, H3 over 0.1–100 Hz (log)."""
+    resp = freq.panel.response
+    f = _f32(resp.freq_hz)
+    data: list[dict[str, Any]] = []
+    names = ("H1 body acc./z_g [dB re 1/s²]", "H2 susp. travel/z_g", "H3 tyre defl./z_g")
+    for h, name, color in zip((resp.h1, resp.h2, resp.h3), names, _H_COLORS, strict=True):
+        mag_db = 20.0 * np.log10(np.maximum(np.abs(h), 1e-300))
+        phase = np.degrees(np.angle(h))
+        data.append(
+            {
+                "type": "scatter",
+                "mode": "lines",
+                "x": f,
+                "y": _f32(mag_db),
+                "name": name,
+                "legendgroup": name,
+                "line": {"color": color, "width": 1.6},
+                "xaxis": "x",
+                "yaxis": "y",
+            }
+        )
+        data.append(
+            {
+                "type": "scatter",
+                "mode": "lines",
+                "x": f,
+                "y": _f32(phase),
+                "name": name,
+                "legendgroup": name,
+                "showlegend": False,
+                "line": {"color": color, "width": 1.2},
+                "xaxis": "x2",
+                "yaxis": "y2",
+            }
+        )
+    return _figure(data, _layout(_BODE_LAYOUT, gen))
+
+
+def _welch_band(freq_hz: np.ndarray, *psds: np.ndarray) -> tuple[np.ndarray, ...]:
+    keep = (freq_hz >= FREQ_RANGE_HZ[0]) & (freq_hz <= FREQ_RANGE_HZ[1])
+    # per Hz → per rad/s (G(ω) = G(f) / 2π), to compare with Eq. 10–11
+    return (freq_hz[keep], *(p[keep] / (2.0 * np.pi) for p in psds))
+
+
+def psd_figure(
+    freq: FrequencyOutputs | None, time: TimeOutputs | None, gen: int = 0
+) -> PrebuiltFigure:
+    """Road input, body acceleration, suspension travel and tyre deflection PSDs per rad/s.
+
+    Solid lines: analytic PSDs of the passive model (Eq. 10, 11) for a named road. Dots: Welch
+    PSDs of the time simulation of the selected strategy (after the settling time).
+    """
+    data: list[dict[str, Any]] = []
+    if freq is not None and freq.has_road_psd:
+        p = freq.panel
+        f = _f32(p.freq_hz)
+        analytic = (
+            p.road_psd,
+            p.psd_body_acceleration,
+            p.psd_suspension_travel,
+            p.psd_tyre_deflection,
+        )
+        for k, ((_, xa, ya), y) in enumerate(zip(_PSD_PANELS, analytic, strict=True)):
+            data.append(
+                {
+                    "type": "scatter",
+                    "mode": "lines",
+                    "x": f,
+                    "y": _f32(y),
+                    "name": "analytic, PEMSS (Eq. 10)",
+                    "legendgroup": "analytic",
+                    "showlegend": k == 1,
+                    "line": {"color": "#222222", "width": 1.4},
+                    "xaxis": xa,
+                    "yaxis": ya,
+                }
+            )
+    if time is not None:
+        run = time.run
+        w = run.welch
+        fw, body, travel, tyre = _welch_band(
+            w.freq_hz, w.body_acc, w.suspension_travel, w.tyre_deflection
+        )
+        fr, road = _welch_band(time.road_welch_freq_hz, time.road_welch_psd)
+        color = STRATEGY_COLORS[run.controller]
+        label = f"Welch, {SHORT_LABELS[run.controller]} simulation"
+        for k, ((_, xa, ya), (x, y)) in enumerate(
+            zip(_PSD_PANELS, ((fr, road), (fw, body), (fw, travel), (fw, tyre)), strict=True)
+        ):
+            positive = y > 0
+            data.append(
+                {
+                    "type": "scatter",
+                    "mode": "markers",
+                    "x": _f32(x[positive]),
+                    "y": _f32(y[positive]),
+                    "name": "Welch, road input" if k == 0 else label,
+                    "legendgroup": "welch-road" if k == 0 else "welch",
+                    "showlegend": k <= 1,
+                    "marker": {"color": "#8c564b" if k == 0 else color, "size": 3},
+                    "xaxis": xa,
+                    "yaxis": ya,
+                }
+            )
+    layout = _layout(_PSD_LAYOUT, gen)
+    if freq is not None and not freq.has_road_psd:
+        layout["title"]["text"] = (
+            "PSDs: Welch of the simulation (an uploaded road has no Eq. 11 PSD)"
+        )
+    return _figure(data, layout)
+
+
+def _decimate(t: np.ndarray, *ys: np.ndarray) -> tuple[np.ndarray, ...]:
+    stride = max(math.ceil(t.size / _MAX_PLOT_POINTS), 1)
+    return tuple(_f32(a[::stride]) for a in (t, *ys))
+
+
+def voltage_figure(time: TimeOutputs, cursor_s: float = 0.0, gen: int = 0) -> PrebuiltFigure:
+    """E(t) of the three strategies, the selected one thicker, with a cursor at ``cursor_s``."""
+    data: list[dict[str, Any]] = []
+    for name in CONTROLLER_NAMES:
+        run: ControllerRun = time.runs[name]
+        t, e = _decimate(run.time_s, run.capacitor_v)
+        selected = name == time.selected
+        data.append(
+            {
+                "type": "scatter",
+                "mode": "lines",
+                "x": t,
+                "y": e,
+                "name": SHORT_LABELS[name] + (" (animated)" if selected else ""),
+                "line": {"color": STRATEGY_COLORS[name], "width": 2.6 if selected else 1.3},
+                "hovertemplate": "%{y:.3f} V",
+            }
+        )
+    layout = _layout(_VOLTAGE_LAYOUT, gen)
+    layout["xaxis"]["range"] = [0.0, float(time.duration_s)]
+    layout["shapes"] = [
+        {
+            "type": "line",
+            "xref": "x",
+            "yref": "paper",
+            "x0": float(cursor_s),
+            "x1": float(cursor_s),
+            "y0": 0.0,
+            "y1": 1.0,
+            "line": {"color": "#ff7f0e", "width": 1.5, "dash": "dot"},
+        }
+    ]
+    return _figure(data, layout)
+
+
+def _fmt(value: float, digits: int = 3) -> str:
+    return f"{value:.{digits}g}"
+
+
+def metrics_markdown(freq: FrequencyOutputs | None, time: TimeOutputs | None) -> str:
+    """Metrics readout: RI with its ISO 2631-1 band, MST, MTD, final E, energies (markdown)."""
+    lines: list[str] = []
+    if freq is not None and freq.has_road_psd:
+        ri = freq.panel.ride_index_m_s2
+        lines.append(
+            f"**Frequency domain (PEMSS, Eq. 10):** RI = {_fmt(ri)} m/s² — {comfort_band(ri)}"
+        )
+    elif freq is not None:
+        lines.append("**Frequency domain:** uploaded road, no analytic RI")
+    if time is None:
+        lines.append("")
+        lines.append("*time-domain results: computing…*")
+        return "\n".join(lines)
+    header = [
+        "",
+        *(SHORT_LABELS[n] + (" ▶" if n == time.selected else "") for n in CONTROLLER_NAMES),
+    ]
+    rows: list[list[str]] = [
+        ["RI [m/s²]"],
+        ["comfort (ISO 2631-1)"],
+        ["MST [mm]"],
+        ["MTD [mm]"],
+        ["final E [V]"],
+        ["harvested ½cE² [J]"],
+        ["dissipated ∫Ri² [J]"],
+        ["friction ∫c_e v² [J]"],
+        ["mech. in ∫Φ i v [J]"],
+    ]
+    for name in CONTROLLER_NAMES:
+        m = time.runs[name].metrics
+        values = (
+            _fmt(m.ride_index_m_s2),
+            comfort_band(m.ride_index_m_s2),
+            _fmt(m.max_suspension_travel_m * 1e3),
+            _fmt(m.max_tyre_deflection_m * 1e3),
+            _fmt(m.capacitor_voltage_final_v),
+            _fmt(m.energy_capacitor_j),
+            _fmt(m.energy_resistor_j),
+            _fmt(m.energy_friction_j),
+            _fmt(m.energy_mechanical_in_j),
+        )
+        for row, value in zip(rows, values, strict=True):
+            row.append(value)
+    lines.append("")
+    lines.append(
+        f"**Time domain** ({time.duration_s:g} s at {time.speed_m_s * 3.6:.4g} km/h on "
+        f"{time.road_label}; metrics after {time.runs[time.selected].metrics.settle_s:g} s):"
+    )
+    lines.append("")
+    lines.append("| " + " | ".join(header) + " |")
+    lines.append("|" + "---|" * len(header))
+    for row in rows:
+        lines.append("| " + " | ".join(row) + " |")
+    return "\n".join(lines)

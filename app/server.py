@@ -1,0 +1,164 @@
+"""The viser dashboard server: ``emd-lab serve`` (see :func:`serve`).
+
+Each browser tab gets its own :class:`app.session.ClientSession` (GUI, scene, results, a
+recompute worker and an animation thread), made in ``on_client_connect`` and closed in
+``on_client_disconnect``. Nothing per-tab lives in ``server.gui`` / ``server.scene``.
+"""
+
+from __future__ import annotations
+
+import errno
+import logging
+import socket
+import sys
+import threading
+import time
+
+import viser
+
+from app.session import ClientSession
+
+__all__ = ["DashboardServer", "PortInUseError", "serve", "check_port_free"]
+
+log = logging.getLogger("emd_lab.dashboard")
+
+
+class PortInUseError(OSError):
+    """The requested TCP port is taken (viser would silently move to another one)."""
+
+
+def check_port_free(host: str, port: int) -> None:
+    """Raise :class:`PortInUseError` if ``host:port`` cannot be bound.
+
+    Raises
+    ------
+    PortInUseError
+        With a message naming the port and how to choose another one.
+    ValueError
+        For a port outside 1–65535.
+    """
+    if not 0 < port < 65536:
+        raise ValueError(f"port {port} is out of range: allowed 1–65535")
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    with socket.socket(family, socket.SOCK_STREAM) as sock:
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as asyncio's server does
+        try:
+            sock.bind((host, port))
+        except OSError as exc:
+            if exc.errno == errno.EADDRINUSE:
+                raise PortInUseError(
+                    exc.errno,
+                    f"port {port} on {host} is already in use; stop the other program or "
+                    f"choose another port with --port",
+                ) from None
+            raise
+
+
+class DashboardServer:
+    """A running dashboard: the viser server plus one session per connected tab.
+
+    Parameters
+    ----------
+    host : str
+        Interface to listen on (``127.0.0.1`` by default; ``0.0.0.0`` for all).
+    port : int
+        TCP port; a taken port raises :class:`PortInUseError`.
+    warm_up : bool
+        Compile / load the simulation kernel in a background thread at start.
+    """
+
+    def __init__(self, host: str = "127.0.0.1", port: int = 8080, warm_up: bool = True) -> None:
+        check_port_free(host, port)
+        self.sessions: dict[int, ClientSession] = {}
+        self._lock = threading.Lock()
+        self._gone: set[int] = set()
+        self.warm = threading.Event()
+        if warm_up:
+            threading.Thread(target=self._warm_up, name="warm-up", daemon=True).start()
+        else:
+            self.warm.set()
+        self.server = viser.ViserServer(host=host, port=port, label="EMD Suspension Lab",
+                                        verbose=False)  # fmt: skip
+        if self.server.get_port() != port:  # lost a race for the port: never move silently
+            self.server.stop()
+            raise PortInUseError(errno.EADDRINUSE, f"port {port} on {host} is already in use")
+        self.host = host
+        self.port = port
+        self.server.gui.set_panel_label("EMD Suspension Lab")
+        self.server.initial_camera.position = (1.6, -3.6, 1.5)
+        self.server.initial_camera.look_at = (0.0, 0.0, 0.65)
+        self.server.on_client_connect(self._on_connect)
+        self.server.on_client_disconnect(self._on_disconnect)
+
+    def _warm_up(self) -> None:
+        from model.simulation import warm_up
+
+        t0 = time.perf_counter()
+        try:
+            warm_up()
+        finally:
+            self.warm.set()
+        log.info("simulation kernel ready in %.1f s", time.perf_counter() - t0)
+
+    @property
+    def url(self) -> str:
+        """Address to open in a browser."""
+        shown = "localhost" if self.host in ("0.0.0.0", "::", "") else self.host
+        if ":" in shown:
+            shown = f"[{shown}]"
+        return f"http://{shown}:{self.port}"
+
+    def _on_connect(self, client: viser.ClientHandle) -> None:
+        session = ClientSession(client)
+        with self._lock:
+            gone = client.client_id in self._gone
+            self._gone.discard(client.client_id)
+            if not gone:
+                self.sessions[client.client_id] = session
+        if gone:  # the tab closed while its dashboard was being built
+            session.close()
+
+    def _on_disconnect(self, client: viser.ClientHandle) -> None:
+        with self._lock:
+            session = self.sessions.pop(client.client_id, None)
+            if session is None:
+                self._gone.add(client.client_id)
+        if session is not None:
+            session.close()
+
+    def stop(self) -> None:
+        """Close every session and stop the server."""
+        with self._lock:
+            sessions = list(self.sessions.values())
+            self.sessions.clear()
+        for session in sessions:
+            session.close()
+        self.server.stop()
+
+
+def serve(host: str = "127.0.0.1", port: int = 8080) -> int:
+    """Run the dashboard until Ctrl-C; returns the exit status (``emd-lab serve``).
+
+    Prints the URL on start. A taken port is an error (exit status 2), never a silent move to
+    another port.
+    """
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s")
+    try:
+        dashboard = DashboardServer(host=host, port=port)
+    except (PortInUseError, ValueError) as exc:
+        print(f"emd-lab serve: error: {exc.strerror if isinstance(exc, OSError) else exc}",
+              file=sys.stderr)  # fmt: skip
+        return 2
+    except OSError as exc:
+        print(f"emd-lab serve: error: cannot listen on {host}:{port}: {exc}", file=sys.stderr)
+        return 2
+    where = " (all interfaces)" if host in ("0.0.0.0", "::") else ""
+    print(f"EMD Suspension Lab dashboard: {dashboard.url}{where} — Ctrl-C to stop", flush=True)
+    try:
+        while True:
+            time.sleep(3600)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        dashboard.stop()
+    return 0
