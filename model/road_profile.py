@@ -105,9 +105,11 @@ def synthesize_iso_profile(
 ) -> RoadProfile:
     """Random road profile with the spatial PSD of ``road`` (ISO 8608, Eq. 11), in distance.
 
-    Harmonics n_k = k / L on the FFT grid inside ``band_cycles_m`` get amplitudes
-    A_k = sqrt(2 G_d(n_k) Δn) and uniform random phases; the profile is their inverse FFT.
-    Its variance is Σ A_k²/2 = Σ G_d(n_k) Δn ≈ ∫ G_d dn over the band.
+    Harmonics n_k = k / L on the FFT grid get amplitudes A_k = sqrt(2 ∫ G_d dn) with the
+    integral over their cell [n_k − Δn/2, n_k + Δn/2] clipped to ``band_cycles_m`` (≈ the
+    midpoint rule sqrt(2 G_d(n_k) Δn) inside the band), and uniform random phases; the profile
+    is their inverse FFT. Its variance is Σ A_k²/2 = ∫ G_d dn over the band exactly, also for
+    short profiles whose Δn is coarse at the steep low end of the band.
 
     Parameters
     ----------
@@ -142,15 +144,27 @@ def synthesize_iso_profile(
     period = n_fft * dx_m
     dn = 1.0 / period
     n = np.arange(n_fft // 2 + 1) * dn
-    in_band = (n >= n_lo) & (n <= n_hi)
-    amplitude = np.zeros_like(n)
-    amplitude[in_band] = np.sqrt(2.0 * road.spatial_psd(n[in_band]) * dn)
+    cell_lo = np.clip(n - 0.5 * dn, n_lo, n_hi)
+    cell_hi = np.clip(n + 0.5 * dn, n_lo, n_hi)
+    amplitude = np.sqrt(2.0 * _power_law_integral(road, cell_lo, cell_hi))
     phase = np.random.default_rng(int(seed)).uniform(0.0, 2.0 * np.pi, n.size)
     spectrum = amplitude * np.exp(1j * phase) * (n_fft / 2.0)
     z = np.fft.irfft(spectrum, n_fft)[:n_samples]
     x = np.arange(n_samples) * dx_m
     label = f"ISO 8608 {road.name}" if len(road.name) == 1 else road.name
     return RoadProfile(axis="distance", x=x, elevation_m=z, name=f"{label}, seed {seed}")
+
+
+def _power_law_integral(
+    road: RoadSpectrum, lo: NDArray[np.float64], hi: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """∫_lo^hi C_sp n^(−N) dn elementwise [m²] (0 < lo ≤ hi)."""
+    big_n = road.waviness
+    if abs(big_n - 1.0) < 1e-12:
+        power = road.csp * np.log(hi / lo)
+    else:
+        power = road.csp * (lo ** (1.0 - big_n) - hi ** (1.0 - big_n)) / (big_n - 1.0)
+    return np.maximum(power, 0.0)
 
 
 def load_profile_csv(

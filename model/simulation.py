@@ -170,8 +170,8 @@ def _run(h, n_steps, zg_half, consts, kind, coeffs):  # pragma: no cover - compi
         for j in range(_N_STATE):
             y[j] += h / 6.0 * (ku[j] + 2.0 * ka_[j] + 2.0 * kb[j] + kc[j])
         y[6] = e_full * i0 + f1 * ku[6] + f2 * (ka_[6] + kb[6]) + f3 * kc[6]
-        if y[7] < 0.0:  # the rectifier cannot charge the capacitor in reverse
-            y[7] = 0.0
+        if y[7] < e:  # the rectifier never discharges the capacitor (i may cross 0 mid-step)
+            y[7] = e
     return out
 
 
