@@ -1,0 +1,223 @@
+"""``emd-lab sim`` (app/cli_sim.py): JSON summary, CSV series, CSV roads, bad input → exit 2."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from app.cli import main
+from model.controllers import controller_from_name
+from model.params import SuspensionParams
+from model.road import road_spectrum
+from model.road_profile import iso_profile_for_run
+from model.sim_metrics import simulation_metrics
+from model.simulation import simulate
+
+JSON_KEYS = {
+    "ride_index_m_s2",
+    "max_suspension_travel_m",
+    "max_tyre_deflection_m",
+    "capacitor_voltage_final_v",
+    "energy_mechanical_in_j",
+    "energy_resistor_j",
+    "energy_friction_j",
+    "energy_capacitor_j",
+    "energy_balance_error",
+    "duration_s",
+    "time_step_s",
+}
+CSV_COLUMNS = [
+    "time_s",
+    "zg_m",
+    "zs_m",
+    "zemd_m",
+    "zu_m",
+    "body_acc_m_s2",
+    "current_a",
+    "capacitor_v",
+    "resistance_ohm",
+]
+
+
+def run_json(capsys, *args: str) -> dict:
+    assert main(["sim", *args, "--json"]) == 0
+    out, err = capsys.readouterr()
+    lines = out.strip().splitlines()
+    assert len(lines) == 1, out
+    assert err == ""
+    return json.loads(lines[0])
+
+
+def read_csv(path: Path) -> tuple[list[str], np.ndarray]:
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    return rows[0], np.array(rows[1:], dtype=float)
+
+
+@pytest.mark.parametrize("controller", ["passive", "hybrid", "skyhook"])
+def test_json_summary(capsys, controller: str) -> None:
+    data = run_json(capsys, "--controller", controller, "--duration", "2", "--road", "D")
+    assert set(data) == JSON_KEYS
+    assert all(isinstance(v, float) and math.isfinite(v) for v in data.values())
+    assert data["duration_s"] == pytest.approx(2.0)
+    assert data["time_step_s"] == pytest.approx(2e-4)
+    assert abs(data["energy_balance_error"]) < 1e-3
+    # Same numbers as the library run of the same case (road D, seed 0, settle 1 s).
+    p = SuspensionParams()
+    prof = iso_profile_for_run(road_spectrum("D"), p.speed, 2.0, 0)
+    m = simulation_metrics(simulate(p, controller_from_name(controller, p), prof, 2.0), 1.0)
+    assert data["ride_index_m_s2"] == pytest.approx(m.ride_index_m_s2, rel=1e-12)
+    assert data["max_suspension_travel_m"] == pytest.approx(m.max_suspension_travel_m, rel=1e-12)
+    assert data["capacitor_voltage_final_v"] == pytest.approx(m.capacitor_voltage_final_v)
+
+
+def test_options_change_the_result(capsys) -> None:
+    base = run_json(capsys, "--duration", "2")
+    assert run_json(capsys, "--duration", "2", "--seed", "3") != base
+    assert run_json(capsys, "--duration", "2", "--speed", "30") != base
+    assert run_json(capsys, "--duration", "2", "--set", "R=2") != base
+    assert run_json(capsys, "--duration", "2", "--road", "E") != base
+    # The defaults are the paper's passive case on a class C road.
+    assert run_json(capsys, "--duration", "2", "--controller", "passive", "--road", "C") == base
+    # A longer settling time can only lower (or keep) MST.
+    later = run_json(capsys, "--duration", "2", "--settle", "1.5")
+    assert later["max_suspension_travel_m"] <= base["max_suspension_travel_m"]
+
+
+def test_out_csv_agrees_with_json(capsys, tmp_path) -> None:
+    out = tmp_path / "series.csv"
+    data = run_json(
+        capsys, "--controller", "hybrid", "--duration", "2.5", "--settle", "0.5", "--out", str(out)
+    )
+    header, table = read_csv(out)
+    assert header == CSV_COLUMNS
+    col = {name: table[:, k] for k, name in enumerate(header)}
+    n = round(2.5 / 2e-4) + 1
+    assert table.shape == (n, len(CSV_COLUMNS))
+    np.testing.assert_allclose(np.diff(col["time_s"]), 2e-4, rtol=1e-6)
+    assert col["time_s"][-1] == pytest.approx(data["duration_s"])
+    after = col["time_s"] >= 0.5 - 1e-9
+    mst = np.max(np.abs(col["zs_m"] - col["zu_m"])[after])
+    mtd = np.max(np.abs(col["zu_m"] - col["zg_m"])[after])
+    # The CSV keeps 9 significant digits; differences of near-equal columns lose a little.
+    assert mst == pytest.approx(data["max_suspension_travel_m"], rel=1e-6)
+    assert mtd == pytest.approx(data["max_tyre_deflection_m"], rel=1e-6)
+    assert col["capacitor_v"][-1] == pytest.approx(data["capacitor_voltage_final_v"], rel=1e-8)
+    p = SuspensionParams()
+    assert data["energy_capacitor_j"] == pytest.approx(0.5 * p.c_cap * col["capacitor_v"][-1] ** 2)
+    assert col["zg_m"][0] == 0.0 and col["zs_m"][0] == 0.0
+    # The on-off hybrid law (α = 0.2) takes three values (R_max would need α ∈ {0, 1}).
+    levels = np.array([p.R_min, 0.2 * p.R_min + 0.8 * p.R_max, 0.2 * p.R_max + 0.8 * p.R_min])
+    gaps = np.min(np.abs(col["resistance_ohm"][:, None] - levels[None, :]), axis=1)
+    assert np.max(gaps) < 1e-6
+    assert np.all(np.diff(col["capacitor_v"]) >= 0)
+
+
+def test_text_output(capsys, tmp_path) -> None:
+    out = tmp_path / "s.csv"
+    assert main(["sim", "--duration", "2", "--controller", "skyhook", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    for needle in ("SAEMSS-B", "ride index RI", "MST", "MTD", "capacitor voltage", str(out)):
+        assert needle in text
+    assert out.exists()
+
+
+def test_csv_road_distance_and_time(capsys, tmp_path) -> None:
+    x = np.arange(0, 60.0 + 1e-9, 0.05)  # 60 m = 3 s at 20 m/s
+    z = 0.01 * np.sin(2 * np.pi * x / 7.0)
+    dist = tmp_path / "dist.csv"
+    dist.write_text(
+        "distance_m,elevation_m\n" + "".join(f"{a},{b}\n" for a, b in zip(x, z, strict=True))
+    )
+    data = run_json(capsys, "--road", str(dist))
+    assert data["duration_s"] == pytest.approx(3.0)  # defaults to the profile's length
+    assert data["max_suspension_travel_m"] > 0
+    slow = run_json(capsys, "--road", str(dist), "--speed", "10")
+    assert slow["duration_s"] == pytest.approx(6.0)
+    part = run_json(capsys, "--road", str(dist), "--duration", "2")
+    assert part["duration_s"] == pytest.approx(2.0)
+    t = np.arange(0, 2.0 + 1e-9, 0.001)
+    tim = tmp_path / "time.csv"
+    tim.write_text("time_s,elevation_m\n" + "".join(f"{a},{0.005 * np.sin(9 * a)}\n" for a in t))
+    for speed in ("10", "30"):  # a time profile does not depend on the speed
+        data = run_json(capsys, "--road", str(tim), "--speed", speed)
+        assert data["duration_s"] == pytest.approx(2.0)
+
+
+def _bad_csv(tmp_path: Path) -> str:
+    path = tmp_path / "bad.csv"
+    path.write_text("distance_m,height_m\n0,0\n1,0\n")
+    return str(path)
+
+
+def _short_csv(tmp_path: Path) -> str:
+    path = tmp_path / "short.csv"
+    path.write_text("time_s,elevation_m\n0,0\n3,0.01\n")
+    return str(path)
+
+
+BAD_ARGS = {
+    "unknown controller": (["--controller", "groundhook"], "unknown controller"),
+    "unknown road": (["--road", "Z"], "unknown road"),
+    "bad csv": (["--road", "{bad}"], "header"),
+    "missing csv": (["--road", "{missing}"], "cannot read"),
+    "negative duration": (["--duration", "-1"], "duration"),
+    "zero duration": (["--duration", "0"], "duration"),
+    "negative duration csv": (["--road", "{short}", "--duration", "-2"], "duration"),
+    "csv too short": (["--road", "{short}", "--duration", "5"], "too short"),
+    "duration not a number": (["--duration", "abc"], "not a number"),
+    "settle too long": (["--duration", "2", "--settle", "1.8"], "settle"),
+    "negative settle": (["--duration", "2", "--settle", "-1"], "settle"),
+    "set unknown": (["--set", "foo=1"], "unknown parameter"),
+    "set not a number": (["--set", "R=abc"], "not a number"),
+    "set out of range": (["--set", "R=-3"], "out of range"),
+    "set R_c outside": (["--set", "R_c=9"], "R_c"),
+    "set no equals": (["--set", "R"], "NAME=VALUE"),
+    "negative seed": (["--seed", "-4"], "seed"),
+    "speed zero": (["--speed", "0"], "speed"),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD_ARGS))
+def test_bad_input_exits_2_with_one_line(capsys, tmp_path, case: str) -> None:
+    args, needle = BAD_ARGS[case]
+    fill = {
+        "bad": _bad_csv(tmp_path),
+        "short": _short_csv(tmp_path),
+        "missing": str(tmp_path / "none.csv"),
+    }
+    args = [a.format(**fill) for a in args]
+    try:
+        code = main(["sim", *args, "--json"])
+    except SystemExit as exc:  # argparse's own errors
+        code = exc.code
+    out, err = capsys.readouterr()
+    assert code == 2
+    assert out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert "Traceback" not in err
+    assert needle in lines[0], lines[0]
+
+
+def test_console_script_bad_input_no_traceback(tmp_path) -> None:
+    """The installed ``emd-lab`` entry point: exit status 2, one line on stderr."""
+    exe = Path(sys.executable).with_name("emd-lab")
+    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "app.cli"]
+    proc = subprocess.run(
+        [*cmd, "sim", "--road", _bad_csv(tmp_path), "--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    assert len(proc.stderr.strip().splitlines()) == 1
+    assert "Traceback" not in proc.stderr
