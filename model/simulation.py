@@ -21,9 +21,16 @@ Integration scheme — exponential time differencing RK4 (Cox & Matthews 2002) o
   the quasi-static limit i → (Φ v − E)/R is reproduced for any R/L_i·h;
 * every other state has no stiff linear part and ETDRK4 reduces to the classical RK4 there;
 * R(t) and the circuit mode are sampled at the start of each step and held over it (a
-  controller running at 1/h; 5 kHz by default). The step (2·10⁻⁴ s) resolves the fastest
-  mechanical mode of the slider range (EMD mass on k_a = 2·10⁶ N/m, ~70 Hz) and road content
-  up to 2.83 cycles/m at 150 km/h (118 Hz) with ≥ 40 steps per period.
+  controller running at 1/h, 5 kHz by default), so the right-hand side is smooth inside every
+  step. Should the current cross zero inside a regenerating step, E is kept from falling (the
+  rectifier never discharges the capacitor). Evaluating the mode at every stage instead was
+  tried: it puts the discontinuity inside the step and the energy balance got worse.
+* the step, 2·10⁻⁴ s, resolves the fastest mechanical mode of the slider range (EMD mass on
+  k_a = 2·10⁶ N/m, ~70 Hz) and road content up to 2.83 cycles/m at 150 km/h (118 Hz) with
+  ≥ 40 steps per period. For the switching controllers it is shortened to at most the coil
+  time constant L_i/R_max: after each switch of R the current relaxes at R/L_i, and with
+  R·h/L_i ≫ 1 that transient would fall inside one step, where the stage quadrature of the
+  energies cannot resolve it (the balance error reached 5 % at R_max = 30 Ω, L_i = 0.5 mH).
 * the energies ∫Φ i v dt, ∫R i² dt and ∫c_e v² dt are integrated as extra states with the
   same stages, so the balance Φ∫iv = ½L_i i² + ∫R i² + ½c_cap E² checks the integrator.
 
@@ -40,7 +47,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from model.controllers import Controller, controller_resistance
+from model.controllers import PASSIVE, Controller, controller_resistance
 from model.params import SuspensionParams
 from model.road_profile import RoadProfile, RoadProfileError
 
@@ -49,6 +56,7 @@ __all__ = [
     "simulate",
     "road_input",
     "DEFAULT_TIME_STEP_S",
+    "default_time_step",
     "MAX_DURATION_S",
     "warm_up",
 ]
@@ -89,8 +97,20 @@ def _phi_functions(z: float) -> tuple[float, float, float]:
 
 
 @njit(cache=True)
+def _circuit_mode(v: float, i: float, e: float, phi: float) -> tuple[float, float]:
+    """(m, sgn v): m = 1 in regeneration (Φ|v| ≥ E and i·sgn v ≥ 0, Eq. 15), else 0 (Eq. 16)."""
+    # i·sgn(v) ≥ 0: the rectifier's diodes block a current that still flows against sgn(v).
+    sgn = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+    mode = 1.0 if (phi * abs(v) >= e and i * sgn >= 0.0) else 0.0
+    return mode, sgn
+
+
+@njit(cache=True)
 def _derivatives(y, zg, r, mode, sgn, c, dy):  # pragma: no cover - compiled
-    """Right-hand side without the coil's linear term −(R/L) i (handled exactly)."""
+    """Right-hand side without the coil's linear term −(R/L) i (handled exactly).
+
+    R, the circuit mode and sgn(v) are held over the step by the caller.
+    """
     ms, me, mu, ks, ka, kt, phi, ie, ce, li, ccap = (
         c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10],
     )  # fmt: skip
@@ -133,8 +153,7 @@ def _run(h, n_steps, zg_half, consts, kind, coeffs):  # pragma: no cover - compi
     for n in range(n_steps + 1):
         vs, ve, vu, i, e = y[3], y[4], y[5], y[6], y[7]
         v = vs - ve
-        sgn = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
-        mode = 1.0 if (phi * abs(v) >= e and i * sgn >= 0.0) else 0.0
+        mode, sgn = _circuit_mode(v, i, e, phi)
         r = controller_resistance(kind, coeffs, vs, vu)
         acc_s = _derivatives(y, zg_half[2 * n], r, mode, sgn, consts, ku)
         for j in range(_N_STATE):
@@ -282,12 +301,23 @@ def _consts(params: SuspensionParams) -> NDArray[np.float64]:
     )
 
 
+def default_time_step(params: SuspensionParams, controller: Controller) -> float:
+    """Integration step [s]: 2e-4 s, at most L_i/R_max for switching controllers, ≥ 1e-5 s.
+
+    See the module docstring for why switching controllers need h ≤ L_i/R_max.
+    """
+    h = DEFAULT_TIME_STEP_S
+    if controller.kind != PASSIVE:
+        h = min(h, params.Li / params.R_max)
+    return max(h, 1e-5)
+
+
 def simulate(
     params: SuspensionParams,
     controller: Controller,
     profile: RoadProfile,
     duration_s: float | None = None,
-    time_step_s: float = DEFAULT_TIME_STEP_S,
+    time_step_s: float | None = None,
 ) -> SimulationResult:
     """Simulate the modified EMD suspension over ``profile`` at ``params.speed`` (Eq. 12–19).
 
@@ -301,8 +331,8 @@ def simulate(
         Road; passed at ``params.speed`` (time profiles are used as they are).
     duration_s : float, optional
         Simulated time [s]; default the whole profile. At most the profile's length.
-    time_step_s : float
-        Integration step h [s], 1e-5 ≤ h ≤ 1e-3 (default 2e-4).
+    time_step_s : float, optional
+        Integration step h [s], 1e-5 ≤ h ≤ 1e-3; default :func:`default_time_step`.
 
     Returns
     -------
@@ -327,6 +357,8 @@ def simulate(
             f"road {profile.name!r} is too short: it covers {available:.3g} s at "
             f"{params.speed:g} m/s, {duration:g} s requested"
         )
+    if time_step_s is None:
+        time_step_s = default_time_step(params, controller)
     if not (math.isfinite(time_step_s) and 1e-5 <= time_step_s <= 1e-3):
         raise ValueError(f"time_step = {time_step_s!r} s is out of range: allowed 1e-5 … 1e-3 s")
     n_steps = max(round(duration / time_step_s), 1)

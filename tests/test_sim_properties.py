@@ -8,7 +8,6 @@ milliseconds.
 from __future__ import annotations
 
 import numpy as np
-import pytest
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
@@ -134,14 +133,11 @@ def test_scaling_the_road_scales_the_response(scenario, factor: float) -> None:
     np.testing.assert_array_equal(b.regenerating, a.regenerating)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="advanced range: with R_max/L_i = 6·10⁴ s⁻¹ (R_max·h/L_i = 12) the on-off law's "
-    "current transients after each switch decay within one step and the RK4 quadrature of "
-    "∫R i² and ∫Φ i ż_sE over the held-R step misses them: balance error 5–7 % "
-    "(reference 5e-10), E 0.8 % and MTD 2.3 % off the reference",
-)
 def test_energy_balance_advanced_range_fast_switching() -> None:
+    """R_max/L_i = 6·10⁴ s⁻¹: the step is cut to L_i/R_max so each switch transient is resolved.
+
+    With the step held at 0.2 ms (R_max·h/L_i = 12) the balance error was 5–7 %.
+    """
     p = SuspensionParams(
         R=30.0, Li=5e-4, c_cap=0.05, R_min=0.5, R_max=30.0, R_c=15.25, alpha=0.0, speed=150 / 3.6
     )
