@@ -77,14 +77,26 @@ def _font() -> dict[str, Any]:
     return {"size": 10}
 
 
+_LEGEND = {
+    "orientation": "h",
+    "yref": "container",
+    "y": 0.0,
+    "yanchor": "bottom",
+    "x": 0.0,
+    "font": {"size": 9},
+}
+
+
 def _base_layout(kind: str, title: str) -> dict[str, Any]:
     return {
         "title": {"text": title, "font": {"size": 12}, "x": 0.02, "xanchor": "left"},
         "paper_bgcolor": "white",
         "plot_bgcolor": "white",
         "font": _font(),
-        "margin": {"l": 55, "r": 10, "t": 30, "b": 40},
-        "legend": {"orientation": "h", "y": -0.12, "x": 0, "font": {"size": 9}},
+        # Fixed margins: plotly's automatic margin pushes (legend outside the axes) raise
+        # "_redrawFromAutoMarginCount" errors when viser re-mounts a plot during layout.
+        "margin": {"l": 55, "r": 10, "t": 30, "b": 78, "autoexpand": False},
+        "legend": _LEGEND,
         "hovermode": "x unified",
         "meta": {"kind": kind, "gen": 0},
     }
@@ -114,7 +126,6 @@ _BODE_LAYOUT: dict[str, Any] = {
         "range": [-200, 200],
         "tickvals": [-180, -90, 0, 90, 180],
     },
-    "legend": {"orientation": "h", "y": -0.2, "x": 0, "font": {"size": 9}},
 }
 
 _PSD_PANELS = (
@@ -156,8 +167,7 @@ def _psd_layout() -> dict[str, Any]:
             }
         )
     layout["annotations"] = annotations
-    layout["margin"] = {"l": 50, "r": 10, "t": 30, "b": 35}
-    layout["legend"] = {"orientation": "h", "y": -0.14, "x": 0, "font": {"size": 9}}
+    layout["margin"] = {**layout["margin"], "l": 50, "b": 62}
     return layout
 
 
@@ -167,6 +177,15 @@ _VOLTAGE_LAYOUT: dict[str, Any] = {
     **_base_layout("voltage", "Capacitor voltage E(t): PEMSS / SAEMSS-A / SAEMSS-B"),
     "xaxis": {"title": {"text": "time [s]", "standoff": 2}, "showgrid": True},
     "yaxis": {"title": {"text": "E [V]"}, "rangemode": "tozero"},
+    "margin": {"l": 55, "r": 10, "t": 30, "b": 40, "autoexpand": False},
+    "legend": {
+        "x": 0.01,
+        "y": 0.99,
+        "xanchor": "left",
+        "yanchor": "top",
+        "font": {"size": 9},
+        "bgcolor": "rgba(255,255,255,0.7)",
+    },
 }
 
 

@@ -278,17 +278,18 @@ def build_gui(gui: Any) -> DashboardGui:
         "Reset to the paper's values", icon="refresh", hint="Every parameter back to Table 1"
     )
 
+    # Place the panels before filling them: a placement after the plots re-mounts them.
     freq_panel = gui.add_panel()
-    with freq_panel.add_tab("Frequency domain (PEMSS)", icon="wave-sine"):
-        bode = gui.add_plotly(empty_figure("bode"), aspect=0.78)
-        psd = gui.add_plotly(empty_figure("psd"), aspect=0.85)
     freq_panel.dock_right()
     freq_panel.set_width(520)
     time_panel = gui.add_panel()
-    with time_panel.add_tab("Time domain: E(t) and metrics", icon="bolt"):
+    time_panel.dock_below(freq_panel)
+    with freq_panel.add_tab("Frequency domain", icon="wave-sine"):
+        bode = gui.add_plotly(empty_figure("bode"), aspect=0.78)
+        psd = gui.add_plotly(empty_figure("psd"), aspect=0.85)
+    with time_panel.add_tab("Time domain", icon="bolt"):
         voltage = gui.add_plotly(empty_figure("voltage"), aspect=0.5)
         metrics = gui.add_markdown("*computing…*")
-    time_panel.dock_below(freq_panel)
     return DashboardGui(
         status=status,
         sliders=sliders,

@@ -35,6 +35,8 @@ EMD_HALF_H = 0.05
 EMD_X = 0.20  # EMD column (+x), suspension spring at −x
 SPRING_X = -0.20
 ROAD_HALF_WIDTH = 0.45
+# Shadows cost a shadow-map pass per frame: far too slow in software WebGL (SwiftShader).
+_NO_SHADOW = {"cast_shadow": False, "receive_shadow": False}
 LEAD_M = 15.0  # flat road before and after the profile [m]
 
 
@@ -162,6 +164,7 @@ class QuarterCarScene:
         self._road_nodes: list = []
         self._road_key: object = None
         s = scene
+        s.configure_default_lights(enabled=True, cast_shadow=False)
         s.add_grid(
             "/grid",
             width=12.0,
@@ -182,15 +185,22 @@ class QuarterCarScene:
             opacity=0.45,
             wxyz=q_wheel,
             radial_segments=40,
+            **_NO_SHADOW,
         )
         s.add_cylinder(
-            "/car/wheel/rim", radius=0.15, height=0.21, color=(170, 170, 180), wxyz=q_wheel
+            "/car/wheel/rim",
+            radius=0.15,
+            height=0.21,
+            color=(170, 170, 180),
+            wxyz=q_wheel,
+            **_NO_SHADOW,
         )
         s.add_box(
             "/car/wheel/hub_mass",
             color=(230, 120, 30),
             dimensions=(0.62, 0.16, 0.10),
             position=(0.0, 0.0, HUB_TOP - 0.05),
+            **_NO_SHADOW,
         )
         self.tyre_spring = s.add_line_segments(
             "/car/wheel/tyre_spring",
@@ -225,6 +235,7 @@ class QuarterCarScene:
             "/car/emd/mass",
             color=(120, 80, 160),
             dimensions=(0.14, 0.14, 2 * EMD_HALF_H),
+            **_NO_SHADOW,
         )
         self.housing = s.add_cylinder(
             "/car/emd/housing",
@@ -232,6 +243,7 @@ class QuarterCarScene:
             height=0.24,
             color=current_color(0.0, 1.0),
             position=(0.0, 0.0, EMD_HALF_H + 0.12),
+            **_NO_SHADOW,
         )
         self.lamp = s.add_icosphere(
             "/car/emd/lamp",
@@ -239,12 +251,14 @@ class QuarterCarScene:
             color=(255, 190, 0),
             position=(0.0, -0.09, EMD_HALF_H + 0.12),
             scale=0.2,
+            **_NO_SHADOW,
         )
         self.body = s.add_frame("/car/body", show_axes=False, position=(0.0, 0.0, BODY_Z))
         s.add_box(
             "/car/body/shell",
             color=(70, 120, 180),
             dimensions=(1.0, 0.6, 2 * BODY_HALF_H),
+            **_NO_SHADOW,
         )
         s.add_cylinder(
             "/car/body/rod",
@@ -252,6 +266,7 @@ class QuarterCarScene:
             height=0.34,
             color=(200, 200, 210),
             position=(EMD_X, 0.0, -BODY_HALF_H - 0.17),
+            **_NO_SHADOW,
         )
         for name, text, pos in (
             ("/car/body/label", "sprung mass m_s", (-0.5, -0.32, BODY_HALF_H)),
@@ -291,6 +306,7 @@ class QuarterCarScene:
                     color=(150, 150, 150),
                     side="double",
                     scale=(1.0, 1.0, k),
+                    **_NO_SHADOW,
                 ),
                 s.add_line_segments(
                     "/car/road/edges",

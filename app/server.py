@@ -7,6 +7,8 @@ recompute worker and an animation thread), made in ``on_client_connect`` and clo
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
 import errno
 import logging
 import socket
@@ -18,9 +20,51 @@ import viser
 
 from app.session import ClientSession
 
-__all__ = ["DashboardServer", "PortInUseError", "serve", "check_port_free"]
+__all__ = [
+    "DashboardServer",
+    "PortInUseError",
+    "serve",
+    "check_port_free",
+    "tune_malloc",
+    "release_memory",
+]
 
 log = logging.getLogger("emd_lab.dashboard")
+
+
+_M_MMAP_THRESHOLD = -3  # glibc mallopt parameter
+
+
+def _libc() -> ctypes.CDLL | None:
+    name = ctypes.util.find_library("c")
+    try:
+        libc = ctypes.CDLL(name or "libc.so.6")
+        libc.mallopt  # noqa: B018 - glibc only
+        libc.malloc_trim  # noqa: B018
+    except (OSError, AttributeError):
+        return None
+    return libc
+
+
+_LIBC = _libc()
+
+
+def tune_malloc() -> None:
+    """Keep glibc from hoarding freed simulation buffers (no-op elsewhere).
+
+    Every tab has its own worker thread, so its own malloc arena; with glibc's *dynamic* mmap
+    threshold the multi-megabyte arrays of a simulation end up inside those arenas and stay
+    resident after the tab is gone (~7 MB per connect/disconnect cycle measured). A fixed
+    threshold of 256 KiB makes large arrays mmap-backed, returned to the OS when freed.
+    """
+    if _LIBC is not None:
+        _LIBC.mallopt(_M_MMAP_THRESHOLD, 256 * 1024)
+
+
+def release_memory() -> None:
+    """Return free heap memory to the OS (glibc ``malloc_trim``; no-op elsewhere)."""
+    if _LIBC is not None:
+        _LIBC.malloc_trim(0)
 
 
 class PortInUseError(OSError):
@@ -69,6 +113,7 @@ class DashboardServer:
 
     def __init__(self, host: str = "127.0.0.1", port: int = 8080, warm_up: bool = True) -> None:
         check_port_free(host, port)
+        tune_malloc()
         self.sessions: dict[int, ClientSession] = {}
         self._lock = threading.Lock()
         self._gone: set[int] = set()
@@ -85,8 +130,8 @@ class DashboardServer:
         self.host = host
         self.port = port
         self.server.gui.set_panel_label("EMD Suspension Lab")
-        self.server.initial_camera.position = (1.6, -3.6, 1.5)
-        self.server.initial_camera.look_at = (0.0, 0.0, 0.65)
+        self.server.initial_camera.position = (1.3, -2.7, 1.25)
+        self.server.initial_camera.look_at = (0.0, 0.0, 0.6)
         self.server.on_client_connect(self._on_connect)
         self.server.on_client_disconnect(self._on_disconnect)
 
@@ -125,6 +170,7 @@ class DashboardServer:
                 self._gone.add(client.client_id)
         if session is not None:
             session.close()
+            release_memory()
 
     def stop(self) -> None:
         """Close every session and stop the server."""

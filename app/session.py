@@ -238,8 +238,8 @@ class ClientSession:
         self._closed = False
         self.last_error: str | None = None
         self.timings_ms: dict[str, float] = {}
-        client.camera.position = (1.6, -3.6, 1.5)
-        client.camera.look_at = (0.0, 0.0, 0.65)
+        client.camera.position = (1.3, -2.7, 1.25)
+        client.camera.look_at = (0.0, 0.0, 0.6)
         self.gui: DashboardGui = build_gui(client.gui)
         self.scene = QuarterCarScene(client.scene)
         self.worker = RecomputeWorker(self._recompute, name=f"recompute-{self.client_id}")
@@ -308,7 +308,7 @@ class ClientSession:
         try:
             profile = load_profile_csv(bytes(uploaded.content), name=name)
         except RoadProfileError as exc:
-            self._show_error(f"Road CSV rejected — {exc}", notify=True)
+            self._show_error(f"Road CSV rejected — {exc}", self.worker.generation, notify=True)
             return
         self._profile = profile
         unit = "m" if profile.axis == "distance" else "s"
@@ -329,13 +329,13 @@ class ClientSession:
             inputs = read_inputs(self.gui, self._profile)
             run_duration_s(inputs)  # an uploaded road too short for this speed fails here
         except (InputError, RoadProfileError) as exc:
-            self._show_error(str(exc))
+            self._show_error(str(exc), gen)
             return
         t0 = time.perf_counter()
         try:
             freq = compute_frequency(inputs)
         except (ValueError, ArithmeticError) as exc:
-            self._show_error(f"the frequency-domain model failed: {exc}")
+            self._show_error(f"the frequency-domain model failed: {exc}", gen)
             return
         t1 = time.perf_counter()
         self._land_frequency(gen, inputs, freq)
@@ -346,14 +346,14 @@ class ClientSession:
         try:
             result = compute_time(inputs, self._cache, is_current)
         except (ValueError, ArithmeticError) as exc:
-            self._show_error(f"the time-domain simulation failed: {exc}")
+            self._show_error(f"the time-domain simulation failed: {exc}", gen, time_only=True)
             return
         if result is None or not is_current():
             return
         t3 = time.perf_counter()
         self._land_time(gen, inputs, result)
         self.timings_ms["time"] = 1e3 * (t3 - t2)
-        self._show_ok()
+        self._show_ok(gen)
 
     def _land_frequency(self, gen: int, inputs: Inputs, freq: FrequencyOutputs) -> None:
         g = self.gui
@@ -427,21 +427,29 @@ class ClientSession:
             return t
 
     # ------------------------------------------------------------------------ messages
-    def _show_error(self, message: str, notify: bool = False) -> None:
+    def _show_error(
+        self, message: str, gen: int | None = None, notify: bool = False, time_only: bool = False
+    ) -> None:
         self.last_error = message
-        kept = " The plots keep the last valid state." if self._time or self._freq else ""
-        self.gui.status.content = f"**⚠ {message}**{kept}"
+        kept = ""
+        if time_only and self._time is not None:
+            kept = " The time-domain plots keep the last valid result."
+        elif self._time or self._freq:
+            kept = " The plots keep the last valid state."
+        stamp = "" if gen is None else f" (update {gen})"
+        self.gui.status.content = f"**⚠ {message}**{kept}{stamp}"
         if notify:
             self.client.add_notification(
                 "Input rejected", message, color="red", auto_close_seconds=8.0
             )
 
-    def _show_ok(self) -> None:
+    def _show_ok(self, gen: int) -> None:
         self.last_error = None
         f = self.timings_ms.get("frequency", math.nan)
         t = self.timings_ms.get("time", math.nan)
         self.gui.status.content = (
-            f"✓ up to date — frequency domain {f:.0f} ms, time domain {t:.0f} ms"
+            f"✓ up to date (update {gen}) — computed in {f:.0f} ms (frequency domain) "
+            f"and {t:.0f} ms (time domain)"
         )
 
     # ------------------------------------------------------------------------ lifecycle

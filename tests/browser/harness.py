@@ -1,0 +1,268 @@
+"""Shared helpers of the browser tests and the dashboard benchmark.
+
+* :class:`ServerProcess` — ``emd-lab serve`` in a subprocess on a free port, its log in a file;
+* :func:`launch_chromium` — Debian's Chromium with the flags that work here (no download);
+* :class:`DashboardPage` — finding controls, reading plot fingerprints and the status line.
+
+Plots are told apart by ``layout.meta.kind`` (``bode``, ``psd``, ``voltage``) set by
+``app.figures``; ``layout.meta.gen`` is the server's recompute generation.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import re
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+REPO = Path(__file__).resolve().parents[2]
+CHROMIUM = "/usr/bin/chromium"
+CHROMIUM_FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
+SIX_SLIDERS = ("R [Ω]", "L_i [mH]", "k_a [kN/m]", "α [–]", "R_c [Ω]", "speed [km/h]")
+_UPDATE_RE = re.compile(r"\(update (\d+)\)")
+
+
+def chromium_available() -> bool:
+    """Whether Debian's Chromium is installed."""
+    return os.path.isfile(CHROMIUM) and os.access(CHROMIUM, os.X_OK)
+
+
+def free_port() -> int:
+    """A TCP port that was free a moment ago."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+class ServerProcess:
+    """``python -m app.cli serve --port P`` with stdout/stderr captured to ``log_path``.
+
+    Parameters
+    ----------
+    log_path : Path
+        File receiving the server's output.
+    port : int, optional
+        Default: a free port.
+    """
+
+    def __init__(self, log_path: Path, port: int | None = None, timeout_s: float = 60.0) -> None:
+        self.port = port or free_port()
+        self.url = f"http://127.0.0.1:{self.port}"
+        self.log_path = Path(log_path)
+        self._log = open(self.log_path, "w")  # noqa: SIM115 - closed in stop()
+        env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+        self.proc = subprocess.Popen(
+            [sys.executable, "-m", "app.cli", "serve", "--port", str(self.port)],
+            cwd=REPO,
+            stdout=self._log,
+            stderr=subprocess.STDOUT,
+            env=env,
+        )
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            if self.proc.poll() is not None:
+                raise RuntimeError(f"server exited early:\n{self.log_text()}")
+            text = self.log_text()
+            if "dashboard: http" in text and "simulation kernel ready" in text:
+                return
+            time.sleep(0.1)
+        self.stop()
+        raise RuntimeError(f"server did not start within {timeout_s} s:\n{self.log_text()}")
+
+    @property
+    def pid(self) -> int:
+        """Process id of the server."""
+        return self.proc.pid
+
+    def log_text(self) -> str:
+        """Everything the server printed so far."""
+        return self.log_path.read_text(errors="replace")
+
+    def stop(self) -> None:
+        """Stop the server (SIGINT first, like Ctrl-C)."""
+        if self.proc.poll() is None:
+            self.proc.send_signal(2)
+            try:
+                self.proc.wait(10)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait(5)
+        self._log.close()
+
+
+def launch_chromium(playwright: Any) -> Any:
+    """Headless Debian Chromium (SwiftShader WebGL); never downloads a browser."""
+    return playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_FLAGS)
+
+
+_FINGERPRINT_JS = """
+(kind) => {
+  const gd = [...document.querySelectorAll('.js-plotly-plot')]
+    .find(g => g.layout && g.layout.meta && g.layout.meta.kind === kind);
+  if (!gd || !gd.data) return null;
+  const hash = (v) => {
+    if (v === undefined || v === null) return '0';
+    let s = (v.bdata !== undefined) ? v.bdata : JSON.stringify(Array.from(v));
+    let h = 5381;
+    for (let i = 0; i < s.length; i++) h = ((h * 33) ^ s.charCodeAt(i)) >>> 0;
+    return h.toString(16) + ':' + s.length;
+  };
+  return {
+    gen: gd.layout.meta.gen,
+    traces: gd.data.map(t => ({name: t.name, mode: t.mode, x: hash(t.x), y: hash(t.y)})),
+  };
+}
+"""
+
+
+class DashboardPage:
+    """A Playwright page showing the dashboard, with helpers to drive and read it.
+
+    Parameters
+    ----------
+    page : playwright.sync_api.Page
+    """
+
+    def __init__(self, page: Any) -> None:
+        self.page = page
+        self.errors: list[str] = []
+        page.on("pageerror", lambda exc: self.errors.append(str(exc)))
+
+    def open(self, url: str, timeout_s: float = 60.0, pause: bool = True) -> DashboardPage:
+        """Load the page and wait for the first complete update (all three plots).
+
+        With ``pause`` the animation is stopped: in software WebGL (SwiftShader) continuous
+        rendering takes every CPU cycle the browser gets, which slows every Playwright call
+        (a page evaluation ~200 ms instead of ~3 ms) and every plot update.
+        """
+        self.page.goto(url)
+        self.page.wait_for_function(
+            "document.querySelectorAll('.js-plotly-plot').length >= 3", timeout=timeout_s * 1e3
+        )
+        self.wait_up_to_date(timeout_s=timeout_s)
+        self.close_notifications()
+        if pause:
+            self.set_playing(False)
+        return self
+
+    def set_playing(self, playing: bool) -> None:
+        """Press Play / Pause unless the animation is already in that state."""
+        name = "Pause" if playing else "Play"
+        button = self.page.get_by_role("button", name="Play" if playing else "Pause")
+        if button.count():
+            button.click()
+            self.page.get_by_role("button", name=name).wait_for(timeout=10_000)
+
+    def close_notifications(self) -> None:
+        """Close the "Software WebGL rendering detected" (and any other) notification."""
+        self.page.evaluate(
+            "document.querySelectorAll('.mantine-Notification-closeButton').forEach(b => b.click())"
+        )
+        with contextlib.suppress(Exception):
+            self.page.wait_for_function(
+                "document.querySelectorAll('.mantine-Notification-root').length === 0",
+                timeout=2000,
+            )
+
+    # -- controls
+    def control_id(self, label: str) -> str:
+        """Id of the input element a label belongs to (exact label text)."""
+        loc = self.page.locator("label").filter(has_text=re.compile(f"^{re.escape(label)}$"))
+        return str(loc.first.get_attribute("for"))
+
+    def slider_thumb(self, label: str) -> Any:
+        """The thumb of the slider labelled ``label`` (focus + arrow keys to step)."""
+        return self.page.locator(f'[id="{self.control_id(label)}"]').get_by_role("slider")
+
+    def slider_box(self, label: str) -> Any:
+        """The number box next to the slider labelled ``label``."""
+        root = self.page.locator(f'[id="{self.control_id(label)}"]')
+        return root.locator("xpath=..").locator("input").last
+
+    def number_box(self, label: str) -> Any:
+        """A number input labelled ``label``."""
+        return self.page.locator(f'[id="{self.control_id(label)}"]')
+
+    def step_slider(self, label: str, key: str = "ArrowRight") -> None:
+        """Move a slider one step with the keyboard."""
+        thumb = self.slider_thumb(label)
+        thumb.focus()
+        thumb.press(key)
+
+    # -- status and plots
+    def status_text(self) -> str:
+        """The status line at the top of the control panel."""
+        return str(
+            self.page.evaluate(
+                """() => { const re = /\\(update \\d+\\)/;
+                const el = [...document.querySelectorAll('p, div')]
+                  .filter(e => re.test(e.textContent) && e.children.length <= 3)
+                  .pop(); return el ? el.textContent : ''; }"""
+            )
+        )
+
+    def update_number(self) -> int:
+        """Generation shown in the status line (0 before the first)."""
+        m = _UPDATE_RE.search(self.status_text())
+        return int(m.group(1)) if m else 0
+
+    def wait_up_to_date(self, after: int = 0, timeout_s: float = 30.0) -> int:
+        """Wait until the status says "up to date" for an update newer than ``after``."""
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            text = self.status_text()
+            m = _UPDATE_RE.search(text)
+            if m and int(m.group(1)) > after and "up to date" in text:
+                return int(m.group(1))
+            time.sleep(0.05)
+        raise TimeoutError(f"no update after #{after} within {timeout_s} s; status: {text!r}")
+
+    def wait_status(self, pattern: str, timeout_s: float = 15.0) -> str:
+        """Wait until the status line matches the regular expression ``pattern``."""
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            text = self.status_text()
+            if re.search(pattern, text):
+                return text
+            time.sleep(0.05)
+        raise TimeoutError(f"status never matched {pattern!r}; last: {self.status_text()!r}")
+
+    def fingerprint(self, kind: str) -> dict[str, Any] | None:
+        """Hashes of every trace of the plot ``kind`` as drawn in the page."""
+        return self.page.evaluate(_FINGERPRINT_JS, kind)
+
+    def snapshot(self, settle_s: float = 0.15, timeout_s: float = 5.0) -> dict[str, Any]:
+        """Fingerprints of the three plots once they stop changing."""
+        deadline = time.monotonic() + timeout_s
+        last = None
+        while time.monotonic() < deadline:
+            now = {k: self.fingerprint(k) for k in ("bode", "psd", "voltage")}
+            if now == last:
+                return now
+            last = now
+            time.sleep(settle_s)
+        return last or {}
+
+    def canvas_png(self) -> bytes:
+        """Screenshot of the 3D canvas."""
+        return self.page.locator("canvas").first.screenshot()
+
+
+def trace_hashes(snapshot: dict[str, Any], kind: str, mode: str | None = None) -> list[str]:
+    """Data hashes of the traces of one plot (optionally only ``mode`` lines/markers)."""
+    fp = snapshot.get(kind) or {"traces": []}
+    return [t["x"] + t["y"] for t in fp["traces"] if mode is None or t["mode"] == mode]
