@@ -266,3 +266,53 @@ def trace_hashes(snapshot: dict[str, Any], kind: str, mode: str | None = None) -
     """Data hashes of the traces of one plot (optionally only ``mode`` lines/markers)."""
     fp = snapshot.get(kind) or {"traces": []}
     return [t["x"] + t["y"] for t in fp["traces"] if mode is None or t["mode"] == mode]
+
+
+def _camera_message() -> bytes:
+    import msgspec
+    from viser import _messages
+
+    message = _messages.ViewerCameraMessage(
+        wxyz=(1.0, 0.0, 0.0, 0.0),
+        position=(1.3, -2.7, 1.25),
+        fov=1.0,
+        near=0.01,
+        far=100.0,
+        image_height=600,
+        image_width=800,
+        look_at=(0.0, 0.0, 0.6),
+        up_direction=(0.0, 0.0, 1.0),
+    )
+    return msgspec.msgpack.encode(message.as_serializable_dict())
+
+
+def _decompressed_text(frame: bytes) -> bytes:
+    import zstandard
+
+    size = int.from_bytes(frame[8:16], "little")
+    return zstandard.ZstdDecompressor().decompress(frame[16 : 16 + size])
+
+
+def headless_tab(url: str, timeout_s: float = 30.0) -> float:
+    """Connect like a browser tab (viser websocket, no rendering), wait until the dashboard
+    reports "up to date", then disconnect. Returns the seconds it took.
+
+    The server builds the whole per-tab dashboard and runs one full recompute for it, exactly
+    as for a real tab, so connect/disconnect cycles exercise creation and release of the
+    session's state and threads.
+    """
+    import viser
+    from websockets.sync.client import connect
+
+    t0 = time.monotonic()
+    ws_url = url.replace("http://", "ws://")
+    with connect(
+        ws_url, subprotocols=[f"viser-v{viser.__version__}"], max_size=None, open_timeout=10
+    ) as ws:
+        ws.send(_camera_message())
+        deadline = t0 + timeout_s
+        while time.monotonic() < deadline:
+            frame = ws.recv(timeout=max(deadline - time.monotonic(), 0.01))
+            if isinstance(frame, bytes) and b"up to date" in _decompressed_text(frame):
+                return time.monotonic() - t0
+    raise TimeoutError(f"no 'up to date' from {url} within {timeout_s} s")

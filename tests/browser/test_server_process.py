@@ -1,0 +1,83 @@
+"""The dashboard server as a process: start-up, taken port, releasing tabs (no browser needed)."""
+
+from __future__ import annotations
+
+import gc
+import socket
+import subprocess
+import sys
+import time
+
+import psutil
+import pytest
+
+from app.server import PortInUseError, check_port_free
+from tests.browser.harness import REPO, ServerProcess, free_port, headless_tab
+
+
+def test_serve_defaults_to_localhost_8080() -> None:
+    from app.cli import build_parser
+
+    args = build_parser().parse_args(["serve"])
+    assert (args.host, args.port) == ("127.0.0.1", 8080)
+
+
+def test_taken_port_is_a_clear_error_not_a_silent_move() -> None:
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        with pytest.raises(PortInUseError, match=f"port {port} .* already in use"):
+            check_port_free("127.0.0.1", port)
+        proc = subprocess.run(
+            [sys.executable, "-m", "app.cli", "serve", "--port", str(port)],
+            cwd=REPO,
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+    assert proc.returncode == 2
+    assert f"port {port} on 127.0.0.1 is already in use" in proc.stderr
+    assert "--port" in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory: pytest.TempPathFactory):
+    srv = ServerProcess(tmp_path_factory.mktemp("leak") / "server.log")
+    yield srv
+    srv.stop()
+
+
+def test_prints_url(server: ServerProcess) -> None:
+    assert f"EMD Suspension Lab dashboard: http://127.0.0.1:{server.port}" in server.log_text()
+
+
+@pytest.mark.slow
+def test_connect_disconnect_cycles_release_threads_and_memory(server: ServerProcess) -> None:
+    """100 tabs opened and closed: no thread growth, < 50 MB memory growth (issue 4 §6)."""
+    proc = psutil.Process(server.pid)
+    # Warm-up: imports, caches, first allocations, and viser's callback thread pool (it grows
+    # on demand up to 32 threads and keeps them) reaching its working size.
+    for _ in range(10):
+        headless_tab(server.url)
+    time.sleep(1.0)
+    threads0, rss0 = proc.num_threads(), proc.memory_info().rss
+    for _ in range(100):
+        headless_tab(server.url)
+    deadline = time.monotonic() + 10
+    while proc.num_threads() > threads0 and time.monotonic() < deadline:
+        time.sleep(0.2)
+    gc.collect()
+    threads1, rss1 = proc.num_threads(), proc.memory_info().rss
+    growth_mb = (rss1 - rss0) / 2**20
+    print(f"threads {threads0} -> {threads1}, RSS {rss0 / 2**20:.0f} -> {rss1 / 2**20:.0f} MB")
+    assert threads1 <= threads0, f"threads grew from {threads0} to {threads1}"
+    assert growth_mb < 50, f"memory grew by {growth_mb:.1f} MB over 100 cycles"
+    log = server.log_text()
+    assert "Traceback" not in log, log
+
+
+def test_free_port_helper() -> None:
+    port = free_port()
+    check_port_free("127.0.0.1", port)

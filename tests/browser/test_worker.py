@@ -1,0 +1,71 @@
+"""The coalescing recompute worker: newest values win, a stale result never lands."""
+
+from __future__ import annotations
+
+import threading
+import time
+
+from app.session import RecomputeWorker
+
+
+def _wait_idle(worker: RecomputeWorker, timeout_s: float = 10.0) -> None:
+    deadline = time.monotonic() + timeout_s
+    while not worker.idle():
+        assert time.monotonic() < deadline, "worker never became idle"
+        time.sleep(0.005)
+
+
+def test_bursts_are_coalesced_and_results_land_in_order() -> None:
+    started: list[int] = []
+    landed: list[int] = []
+
+    def compute(gen: int, is_current) -> None:
+        started.append(gen)
+        time.sleep(0.01)  # "heavy" work
+        if is_current():
+            landed.append(gen)
+
+    worker = RecomputeWorker(compute, name="test-worker")
+    worker.start()
+    threads = [
+        threading.Thread(target=lambda: [worker.request() for _ in range(50)]) for _ in range(4)
+    ]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    _wait_idle(worker)
+    worker.stop()
+    assert worker.generation == 200
+    assert len(started) < 50, f"{len(started)} computations for 200 requests: not coalesced"
+    assert started == sorted(started) and landed == sorted(landed)
+    assert landed[-1] == 200, "the newest request must be the one that lands last"
+    assert not worker._thread.is_alive()
+
+
+def test_an_exception_does_not_kill_the_worker(caplog) -> None:
+    calls: list[int] = []
+
+    def compute(gen: int, is_current) -> None:
+        calls.append(gen)
+        if gen == 1:
+            raise RuntimeError("boom")
+
+    worker = RecomputeWorker(compute, name="test-worker")
+    worker.start()
+    worker.request()
+    _wait_idle(worker)
+    worker.request()
+    _wait_idle(worker)
+    worker.stop()
+    assert calls == [1, 2]
+    assert "recompute failed" in caplog.text
+
+
+def test_stop_is_prompt_when_idle() -> None:
+    worker = RecomputeWorker(lambda gen, is_current: None, name="test-worker")
+    worker.start()
+    t0 = time.monotonic()
+    worker.stop()
+    assert time.monotonic() - t0 < 1.0
+    assert not worker._thread.is_alive()
