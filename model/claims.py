@@ -230,14 +230,18 @@ def _paired(runs: Table, a: str, b: str, col: str) -> list[tuple[float, float]]:
     return out
 
 
-def _c5(runs: Table) -> Claim:
+def _lower_than(runs: Table, configs: tuple[str, ...], reference: str) -> tuple[list, list]:
+    """Flags "config below reference" for RI, MST, MTD, and the share per metric as text."""
     flags, parts = [], []
     for col, label in _TIME_METRICS:
-        f_metric = []
-        for cfg in _SEMI_ACTIVE:
-            f_metric += [x < y for x, y in _paired(runs, cfg, "PEMSS", col)]
+        f_metric = [x < y for cfg in configs for x, y in _paired(runs, cfg, reference, col)]
         flags += f_metric
-        parts.append(f"{label} lower than PEMSS in {_share(f_metric):.0%}")
+        parts.append(f"{label} lower than {reference} in {_share(f_metric):.0%}")
+    return flags, parts
+
+
+def _c5(runs: Table) -> Claim:
+    flags, parts = _lower_than(runs, _SEMI_ACTIVE, "PEMSS")
     share = _share(flags)
     return Claim(
         "C5",
@@ -270,13 +274,7 @@ def _c6(runs: Table) -> Claim:
 
 
 def _c7(runs: Table) -> Claim:
-    flags, parts = [], []
-    for col, label in _TIME_METRICS:
-        f_metric = []
-        for cfg in _ALPHAS:
-            f_metric += [x < y for x, y in _paired(runs, cfg, "B", col)]
-        flags += f_metric
-        parts.append(f"{label}: A better than B in {_share(f_metric):.0%}")
+    flags, parts = _lower_than(runs, _ALPHAS, "B")
     share = _share(flags)
     return Claim(
         "C7",
@@ -284,7 +282,7 @@ def _c7(runs: Table) -> Claim:
         "(Figs. 13–15).",
         verdict(share),
         share,
-        "; ".join(parts) + " of paired runs over all α",
+        "A: " + "; ".join(parts) + " of paired runs over all α",
         "Depends on α: the verdict per α is in the runs CSV (config column).",
     )
 
