@@ -33,6 +33,7 @@ __all__ = [
     "CSV_ROAD",
     "ROAD_KEYS",
     "ANIMATION_RATE_HZ",
+    "DISPLAY_FREQ_HZ",
     "Inputs",
     "FrequencyOutputs",
     "ControllerRun",
@@ -52,6 +53,11 @@ MIN_DURATION_S = SETTLE_S + 1.0
 CSV_ROAD = "csv"
 """Road key of an uploaded profile."""
 ROAD_KEYS: tuple[str, ...] = (*ROAD_NAMES, CSV_ROAD)
+DISPLAY_FREQ_HZ = np.logspace(-1.0, 2.0, 241)
+"""Frequency grid of the Bode and analytic PSD plots, 0.1–100 Hz, 80 points per decade [Hz].
+
+Plenty for the smooth responses, and half the default 500: every plotted point is an SVG path
+vertex the browser has to lay out and rasterise (in software in headless Chromium)."""
 ANIMATION_RATE_HZ = 200.0
 """Sample rate of the reduced traces kept for the animation and the E(t) plot [Hz]."""
 
@@ -142,7 +148,11 @@ def compute_frequency(inputs: Inputs) -> FrequencyOutputs:
     """H1–H3, the analytic PSDs and RI of the passive model (~3 ms)."""
     spectrum = inputs.spectrum
     has_psd = spectrum is not None
-    panel = frequency_panel(inputs.params, spectrum if has_psd else road_spectrum(ROAD_NAMES[0]))
+    panel = frequency_panel(
+        inputs.params,
+        spectrum if has_psd else road_spectrum(ROAD_NAMES[0]),
+        freq_hz=DISPLAY_FREQ_HZ,
+    )
     return FrequencyOutputs(panel=panel, has_road_psd=has_psd)
 
 

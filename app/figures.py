@@ -43,7 +43,8 @@ FREQ_RANGE_HZ = (0.1, 100.0)
 STRATEGY_COLORS = {"passive": "#7f7f7f", "hybrid": "#1f77b4", "skyhook": "#d62728"}
 SHORT_LABELS = {"passive": "PEMSS", "hybrid": "SAEMSS-A", "skyhook": "SAEMSS-B"}
 _H_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c")
-_MAX_PLOT_POINTS = 2000
+_MAX_PLOT_POINTS = 600  # E(t) trace; E is smooth (the capacitor integrates)
+_WELCH_POINTS = 150
 
 COMFORT_BANDS: tuple[tuple[float, float, str], ...] = (
     (0.0, 0.315, "not uncomfortable"),
@@ -137,7 +138,7 @@ _PSD_PANELS = (
 
 
 def _psd_layout() -> dict[str, Any]:
-    layout = _base_layout("psd", "PSDs: analytic PEMSS (solid) vs Welch of the simulation (dots)")
+    layout = _base_layout("psd", "PSDs: analytic PEMSS (solid) vs Welch of the simulation (dotted)")
     domains_x = ([0.0, 0.46], [0.56, 1.0])
     domains_y = ([0.58, 0.94], [0.06, 0.42])
     annotations = []
@@ -295,7 +296,12 @@ def bode_figure(freq: FrequencyOutputs, gen: int = 0) -> PrebuiltFigure:
 
 
 def _welch_band(freq_hz: np.ndarray, *psds: np.ndarray) -> tuple[np.ndarray, ...]:
-    keep = (freq_hz >= FREQ_RANGE_HZ[0]) & (freq_hz <= FREQ_RANGE_HZ[1])
+    """Welch bins inside the plotted band, thinned to ~50 per decade on the log axis."""
+    band = np.flatnonzero((freq_hz >= FREQ_RANGE_HZ[0]) & (freq_hz <= FREQ_RANGE_HZ[1]))
+    if band.size == 0:
+        return (freq_hz[band], *(p[band] for p in psds))
+    targets = np.geomspace(freq_hz[band[0]], freq_hz[band[-1]], _WELCH_POINTS)
+    keep = np.unique(band[np.clip(np.searchsorted(freq_hz[band], targets), 0, band.size - 1)])
     # per Hz → per rad/s (G(ω) = G(f) / 2π), to compare with Eq. 10–11
     return (freq_hz[keep], *(p[keep] / (2.0 * np.pi) for p in psds))
 
@@ -349,13 +355,13 @@ def psd_figure(
             data.append(
                 {
                     "type": "scatter",
-                    "mode": "markers",
+                    "mode": "lines",
                     "x": _f32(x[positive]),
                     "y": _f32(y[positive]),
                     "name": "Welch, road input" if k == 0 else label,
                     "legendgroup": "welch-road" if k == 0 else "welch",
                     "showlegend": k <= 1,
-                    "marker": {"color": "#8c564b" if k == 0 else color, "size": 3},
+                    "line": {"color": "#8c564b" if k == 0 else color, "width": 1.2, "dash": "dot"},
                     "xaxis": xa,
                     "yaxis": ya,
                 }

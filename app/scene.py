@@ -109,10 +109,28 @@ def current_color(current_a: float, scale_a: float) -> tuple[int, int, int]:
     return stops[-1][1]
 
 
-def _road_geometry(
-    run: ControllerRun, speed_m_s: float
-) -> tuple[NDArray[np.float32], NDArray[np.uint32], NDArray[np.float32], NDArray[np.float32]]:
-    """Road ribbon (vertices, faces), its two edge profiles and cross marks every 2 m."""
+Mesh = tuple[NDArray[np.float32], NDArray[np.uint32]]
+
+
+def _strip(lower: NDArray[np.float32], upper: NDArray[np.float32]) -> Mesh:
+    """Triangle strip between two polylines of equal length (vertices, faces)."""
+    n = lower.shape[0]
+    verts = np.empty((2 * n, 3), dtype=np.float32)
+    verts[0::2] = lower
+    verts[1::2] = upper
+    i = np.arange(n - 1, dtype=np.uint32) * 2
+    faces = np.concatenate(
+        [np.stack([i, i + 2, i + 1], axis=1), np.stack([i + 1, i + 2, i + 3], axis=1)]
+    ).astype(np.uint32)
+    return verts, faces
+
+
+def _road_geometry(run: ControllerRun, speed_m_s: float) -> tuple[Mesh, Mesh, Mesh]:
+    """Road surface, its near side wall (the profile's silhouette) and lane stripes every 2 m.
+
+    Plain triangle meshes only: fat line segments along a 200 m profile cost ~50 ms per frame
+    in software WebGL, these cost next to nothing.
+    """
     x = speed_m_s * run.time_s
     z = run.zg_m
     x_end = float(x[-1])
@@ -121,30 +139,26 @@ def _road_geometry(
     xs = np.concatenate([lead_in, x, lead_out])
     zs = np.concatenate([np.full(lead_in.size, z[0]), z, np.full(lead_out.size, z[-1])])
     n = xs.size
-    verts = np.empty((2 * n, 3), dtype=np.float32)
-    verts[0::2, 0] = xs
-    verts[1::2, 0] = xs
-    verts[0::2, 1] = -ROAD_HALF_WIDTH
-    verts[1::2, 1] = ROAD_HALF_WIDTH
-    verts[0::2, 2] = zs
-    verts[1::2, 2] = zs
-    i = np.arange(n - 1, dtype=np.uint32) * 2
-    faces = np.concatenate(
-        [np.stack([i, i + 2, i + 1], axis=1), np.stack([i + 1, i + 2, i + 3], axis=1)]
-    ).astype(np.uint32)
-    edges = []
-    for y in (-ROAD_HALF_WIDTH, ROAD_HALF_WIDTH):
-        p = np.stack([xs, np.full(n, y), zs], axis=1)
-        edges.append(np.stack([p[:-1], p[1:]], axis=1))
-    edge_segments = np.concatenate(edges).astype(np.float32)
-    marks_x = np.arange(math.ceil(xs[0] / 2.0) * 2.0, xs[-1], 2.0)
-    marks_z = np.interp(marks_x, xs, zs)
-    marks = np.zeros((marks_x.size, 2, 3), dtype=np.float32)
-    marks[:, :, 0] = marks_x[:, None]
-    marks[:, 0, 1] = -ROAD_HALF_WIDTH
-    marks[:, 1, 1] = ROAD_HALF_WIDTH
-    marks[:, :, 2] = marks_z[:, None]
-    return verts, faces, edge_segments, marks
+
+    def line(y: float, height: NDArray[np.float64]) -> NDArray[np.float32]:
+        return np.stack([xs, np.full(n, y), height], axis=1).astype(np.float32)
+
+    surface = _strip(line(-ROAD_HALF_WIDTH, zs), line(ROAD_HALF_WIDTH, zs))
+    bottom = np.full(n, float(zs.min()) - 0.004)
+    wall = _strip(line(-ROAD_HALF_WIDTH, bottom), line(-ROAD_HALF_WIDTH, zs))
+    x0 = np.arange(math.ceil(xs[0] / 2.0) * 2.0, xs[-1] - 0.2, 2.0)
+    quads = []
+    for dx in (0.0, 0.12):
+        zq = np.interp(x0 + dx, xs, zs) + 0.0008
+        for y in (-0.95 * ROAD_HALF_WIDTH, 0.95 * ROAD_HALF_WIDTH):
+            quads.append(np.stack([x0 + dx, np.full(x0.size, y), zq], axis=1))
+    # per stripe: 4 corners (x0,-y) (x0,+y) (x1,-y) (x1,+y)
+    corners = np.stack([quads[0], quads[1], quads[2], quads[3]], axis=1).reshape(-1, 3)
+    j = np.arange(x0.size, dtype=np.uint32)[:, None] * 4
+    stripe_faces = np.concatenate([j + np.array([0, 2, 1]), j + np.array([1, 2, 3])])
+    stripe_faces = stripe_faces.astype(np.uint32)
+    stripes = (corners.astype(np.float32), stripe_faces)
+    return surface, wall, stripes
 
 
 class QuarterCarScene:
@@ -164,7 +178,13 @@ class QuarterCarScene:
         self._road_nodes: list = []
         self._road_key: object = None
         s = scene
+        # Cheap lighting: the default image-based environment map costs ~25 ms per frame in
+        # software WebGL; a hemisphere light plus the default lights look nearly the same.
+        s.configure_environment_map(None)
         s.configure_default_lights(enabled=True, cast_shadow=False)
+        s.add_light_hemisphere(
+            "/hemisphere", sky_color=(255, 255, 255), ground_color=(120, 120, 130), intensity=2.0
+        )
         s.add_grid(
             "/grid",
             width=12.0,
@@ -295,35 +315,24 @@ class QuarterCarScene:
         if road_key != self._road_key:
             for node in self._road_nodes:
                 node.remove()
-            verts, faces, edges, marks = _road_geometry(run, speed_m_s)
+            surface, wall, stripes = _road_geometry(run, speed_m_s)
             k = float(exaggeration)
             s = self._scene
             self._road_nodes = [
                 s.add_mesh_simple(
-                    "/car/road/surface",
+                    f"/car/road/{name}",
                     verts,
                     faces,
-                    color=(150, 150, 150),
+                    color=color,
                     side="double",
                     scale=(1.0, 1.0, k),
                     **_NO_SHADOW,
-                ),
-                s.add_line_segments(
-                    "/car/road/edges",
-                    edges,
-                    colors=(60, 60, 60),
-                    thickness=2.0,
-                    thickness_units="screen",
-                    scale=(1.0, 1.0, k),
-                ),
-                s.add_line_segments(
-                    "/car/road/marks",
-                    marks,
-                    colors=(250, 250, 250),
-                    thickness=3.0,
-                    thickness_units="screen",
-                    scale=(1.0, 1.0, k),
-                ),
+                )
+                for name, (verts, faces), color in (
+                    ("surface", surface, (120, 120, 125)),
+                    ("wall", wall, (70, 70, 75)),
+                    ("stripes", stripes, (250, 250, 250)),
+                )
             ]
             self._road_key = road_key
         self._exaggeration = float(exaggeration)

@@ -162,6 +162,8 @@ class DashboardServer:
                 self.sessions[client.client_id] = session
         if gone:  # the tab closed while its dashboard was being built
             session.close()
+        else:
+            log.info("tab %d connected (%d open)", client.client_id, len(self.sessions))
 
     def _on_disconnect(self, client: viser.ClientHandle) -> None:
         with self._lock:
@@ -171,6 +173,15 @@ class DashboardServer:
         if session is not None:
             session.close()
             release_memory()
+            tab_threads = sum(
+                t.name.startswith(("recompute-", "animate-")) for t in threading.enumerate()
+            )
+            log.info(
+                "tab %d closed (%d open, %d tab threads alive)",
+                client.client_id,
+                len(self.sessions),
+                tab_threads,
+            )
 
     def stop(self) -> None:
         """Close every session and stop the server."""

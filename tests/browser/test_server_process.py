@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import gc
+import re
 import socket
 import subprocess
 import sys
@@ -72,7 +73,13 @@ def test_connect_disconnect_cycles_release_threads_and_memory(server: ServerProc
     threads1, rss1 = proc.num_threads(), proc.memory_info().rss
     growth_mb = (rss1 - rss0) / 2**20
     print(f"threads {threads0} -> {threads1}, RSS {rss0 / 2**20:.0f} -> {rss1 / 2**20:.0f} MB")
-    assert threads1 <= threads0, f"threads grew from {threads0} to {threads1}"
+    # Each tab owns two threads (recompute, animation): a leak would add 200. viser's callback
+    # pool may still add a thread or two (it grows on demand up to 32 and keeps them).
+    assert threads1 <= threads0 + 2, f"threads grew from {threads0} to {threads1}"
+    last_close = re.findall(
+        r"tab \d+ closed \((\d+) open, (\d+) tab threads alive\)", server.log_text()
+    )
+    assert last_close and last_close[-1] == ("0", "0"), last_close[-3:]
     assert growth_mb < 50, f"memory grew by {growth_mb:.1f} MB over 100 cycles"
     log = server.log_text()
     assert "Traceback" not in log, log
