@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from app.about import ABOUT_MARKDOWN
 from app.compute import CSV_ROAD, Inputs
 from app.figures import empty_figure
 from model.controllers import CONTROLLER_LABELS, CONTROLLER_NAMES
@@ -150,6 +151,7 @@ class DashboardGui:
     road_info: Any
     advanced: dict[str, Any]
     reset: Any
+    download: Any
     play: Any
     rate: Any
     time: Any
@@ -277,6 +279,13 @@ def build_gui(gui: Any) -> DashboardGui:
     reset = gui.add_button(
         "Reset to the paper's values", icon="refresh", hint="Every parameter back to Table 1"
     )
+    download = gui.add_button(
+        "Download scenario (JSON)",
+        icon="download",
+        color="gray",
+        hint="Parameters, strategy and road of this tab; rerun it with "
+        "`emd-lab sim --scenario FILE`",
+    )
 
     # Place the panels before filling them: a placement after the plots re-mounts them.
     freq_panel = gui.add_panel()
@@ -290,6 +299,8 @@ def build_gui(gui: Any) -> DashboardGui:
     with time_panel.add_tab("Time domain", icon="bolt"):
         voltage = gui.add_plotly(empty_figure("voltage"), aspect=0.5)
         metrics = gui.add_markdown("*computing…*")
+    with time_panel.add_tab("About the model", icon="info-circle"):
+        gui.add_markdown(ABOUT_MARKDOWN)
     return DashboardGui(
         status=status,
         sliders=sliders,
@@ -300,6 +311,7 @@ def build_gui(gui: Any) -> DashboardGui:
         road_info=road_info,
         advanced=advanced,
         reset=reset,
+        download=download,
         play=play,
         rate=rate,
         time=time,

@@ -130,7 +130,7 @@ class DashboardServer:
         self.host = host
         self.port = port
         self.server.gui.set_panel_label("EMD Suspension Lab")
-        self.server.initial_camera.position = (1.3, -2.7, 1.25)
+        self.server.initial_camera.position = (1.05, -2.2, 1.1)
         self.server.initial_camera.look_at = (0.0, 0.0, 0.6)
         self.server.on_client_connect(self._on_connect)
         self.server.on_client_disconnect(self._on_disconnect)

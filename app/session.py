@@ -21,6 +21,7 @@ from typing import Any
 
 from app.compute import (
     CSV_ROAD,
+    SETTLE_S,
     FrequencyOutputs,
     Inputs,
     TimeCache,
@@ -43,6 +44,7 @@ from app.gui import (
 )
 from app.scene import QuarterCarScene, frame_at
 from model.road_profile import RoadProfile, RoadProfileError, load_profile_csv
+from model.scenario import Scenario, scenario_to_json
 
 __all__ = ["RecomputeWorker", "Animator", "ClientSession"]
 
@@ -238,7 +240,7 @@ class ClientSession:
         self._closed = False
         self.last_error: str | None = None
         self.timings_ms: dict[str, float] = {}
-        client.camera.position = (1.3, -2.7, 1.25)
+        client.camera.position = (1.05, -2.2, 1.1)
         client.camera.look_at = (0.0, 0.0, 0.6)
         self.gui: DashboardGui = build_gui(client.gui)
         self.scene = QuarterCarScene(client.scene)
@@ -263,6 +265,7 @@ class ClientSession:
         g.advanced["R_max"].on_update(self._on_r_range)
         g.upload.on_upload(self._on_upload)
         g.reset.on_click(lambda _e: reset_to_paper(self.gui))
+        g.download.on_click(self._on_download)
         g.play.on_click(lambda _e: self._set_playing(not self.animator.playing))
         g.rate.on_update(lambda _e: self.animator.set_rate(RATE_OPTIONS[self.gui.rate.value]))
         g.time.on_update(self._on_scrub)
@@ -320,6 +323,26 @@ class ClientSession:
             self.gui.road.value = _CSV_LABEL  # triggers the recompute
         else:
             self.worker.request()
+
+    def _on_download(self, _event: Any) -> None:
+        """Send this tab's scenario as JSON (``emd-lab sim --scenario FILE`` reruns it)."""
+        try:
+            inputs = read_inputs(self.gui, self._profile)
+            scenario = Scenario(
+                params=inputs.params,
+                controller=inputs.controller,
+                road="profile" if inputs.road == CSV_ROAD else inputs.road,
+                seed=inputs.seed,
+                duration_s=run_duration_s(inputs),
+                settle_s=SETTLE_S,
+                profile=inputs.profile,
+            )
+        except (InputError, ValueError) as exc:
+            self._show_error(f"cannot write the scenario — {exc}", self.worker.generation)
+            return
+        self.client.send_file_download(
+            "emd-lab-scenario.json", scenario_to_json(scenario).encode(), save_immediately=True
+        )
 
     # ------------------------------------------------------------------ the recompute path
     def _recompute(self, gen: int, is_current: Callable[[], bool]) -> None:

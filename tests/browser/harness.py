@@ -262,10 +262,15 @@ class DashboardPage:
         return self.page.locator("canvas").first.screenshot()
 
 
-def trace_hashes(snapshot: dict[str, Any], kind: str, mode: str | None = None) -> list[str]:
-    """Data hashes of the traces of one plot (optionally only ``mode`` lines/markers)."""
+def trace_hashes(snapshot: dict[str, Any], kind: str, name: str | None = None) -> list[str]:
+    """Data hashes of the traces of one plot (optionally only those whose name starts with
+    ``name``, e.g. ``"analytic"`` for the analytic PSD lines)."""
     fp = snapshot.get(kind) or {"traces": []}
-    return [t["x"] + t["y"] for t in fp["traces"] if mode is None or t["mode"] == mode]
+    return [
+        t["x"] + t["y"]
+        for t in fp["traces"]
+        if name is None or str(t.get("name") or "").startswith(name)
+    ]
 
 
 def _camera_message() -> bytes:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import io
 import re
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -88,12 +89,27 @@ def test_each_slider_changes_what_it_should_and_only_that(shared_tab: DashboardP
         assert shared_tab.slider_box(label).input_value() != value_before, label
         changed_bode = trace_hashes(before, "bode") != trace_hashes(after, "bode")
         assert changed_bode == effect["bode"], f"{label}: Bode changed = {changed_bode}"
-        lines_b = trace_hashes(before, "psd", "lines")
-        lines_a = trace_hashes(after, "psd", "lines")
+        lines_b = trace_hashes(before, "psd", "analytic")
+        lines_a = trace_hashes(after, "psd", "analytic")
+        assert len(lines_b) == 4, "four analytic PSD curves expected"
         assert (lines_b != lines_a) == effect["psd"], f"{label}: analytic PSD changed"
         e_b, e_a = trace_hashes(before, "voltage"), trace_hashes(after, "voltage")
         changed_e = tuple(x != y for x, y in zip(e_b, e_a, strict=True))
         assert changed_e == effect["e"], f"{label}: E(t) of PEMSS/A/B changed = {changed_e}"
+
+
+def test_scenario_download_matches_the_controls(shared_tab: DashboardPage) -> None:
+    from model.scenario import scenario_from_json
+
+    page = shared_tab.page
+    with page.expect_download(timeout=15_000) as info:
+        page.get_by_role("button", name="Download scenario (JSON)").click()
+    scenario = scenario_from_json(Path(info.value.path()).read_bytes())
+    r = float(shared_tab.slider_box("R [Ω]").input_value())
+    speed = float(shared_tab.slider_box("speed [km/h]").input_value())
+    assert pytest.approx(r) == scenario.params.R
+    assert pytest.approx(speed / 3.6) == scenario.params.speed
+    assert scenario.controller == "hybrid" and scenario.road == "smooth-highway"
 
 
 def test_3d_canvas_is_not_blank_and_moves(shared_tab: DashboardPage) -> None:
