@@ -172,6 +172,25 @@ def test_model_failure_shows_message_and_server_keeps_serving(shared_tab: Dashbo
     assert shared_tab.number_box("Φ [N/A]").input_value() == "66"
 
 
+def test_r_c_stays_between_r_min_and_r_max(shared_tab: DashboardPage) -> None:
+    page = shared_tab.page
+    if not shared_tab.number_box("R_min [Ω]").is_visible():
+        page.get_by_text("Advanced parameters").click()
+    n = shared_tab.update_number()
+    box = shared_tab.number_box("R_min [Ω]")
+    box.fill("2")
+    box.press("Enter")
+    shared_tab.wait_up_to_date(after=n)
+    deadline = time.monotonic() + 5
+    while shared_tab.slider_box("R_c [Ω]").input_value() != "2.01":
+        assert time.monotonic() < deadline, shared_tab.slider_box("R_c [Ω]").input_value()
+        time.sleep(0.1)
+    n = shared_tab.update_number()
+    page.get_by_role("button", name="Reset to the paper's values").click()
+    shared_tab.wait_up_to_date(after=n)
+    assert shared_tab.slider_box("R_c [Ω]").input_value() == "1.5"
+
+
 def test_two_tabs_are_independent(open_dashboard) -> None:
     a, b = open_dashboard(), open_dashboard()
     a_before, b_before = a.snapshot(), b.snapshot()
