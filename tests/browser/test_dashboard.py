@@ -98,6 +98,26 @@ def test_each_slider_changes_what_it_should_and_only_that(shared_tab: DashboardP
         assert changed_e == effect["e"], f"{label}: E(t) of PEMSS/A/B changed = {changed_e}"
 
 
+def test_a_burst_of_events_ends_on_the_newest_state(shared_tab: DashboardPage) -> None:
+    thumb = shared_tab.slider_thumb("R [Ω]")
+    thumb.focus()
+    start = float(shared_tab.slider_box("R [Ω]").input_value())
+    n = shared_tab.update_number()
+    for _ in range(10):
+        thumb.press("ArrowRight")
+    final = shared_tab.wait_up_to_date(after=n)
+    time.sleep(0.5)
+    final = max(final, shared_tab.update_number())
+    assert float(shared_tab.slider_box("R [Ω]").input_value()) == pytest.approx(start + 1.0)
+    snap = shared_tab.snapshot()
+    # The newest request's figures are the ones on screen (R changes Bode and E(t) each time).
+    assert snap["bode"]["gen"] == final and snap["voltage"]["gen"] == final
+    assert final - n <= 10, "more recomputes than events"
+    for _ in range(10):
+        thumb.press("ArrowLeft")
+    shared_tab.wait_up_to_date(after=final)
+
+
 def test_scenario_download_matches_the_controls(shared_tab: DashboardPage) -> None:
     from model.scenario import scenario_from_json
 
