@@ -11,6 +11,7 @@ import ctypes
 import ctypes.util
 import errno
 import logging
+import signal
 import socket
 import sys
 import threading
@@ -209,6 +210,11 @@ def serve(host: str = "127.0.0.1", port: int = 8080) -> int:
     except OSError as exc:
         print(f"emd-lab serve: error: cannot listen on {host}:{port}: {exc}", file=sys.stderr)
         return 2
+
+    def _terminate(_signum: int, _frame: object) -> None:
+        raise KeyboardInterrupt  # `docker stop` sends SIGTERM: shut down like Ctrl-C
+
+    signal.signal(signal.SIGTERM, _terminate)
     where = " (all interfaces)" if host in ("0.0.0.0", "::") else ""
     print(f"EMD Suspension Lab dashboard: {dashboard.url}{where} — Ctrl-C to stop", flush=True)
     try:

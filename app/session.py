@@ -346,8 +346,16 @@ class ClientSession:
 
     # ------------------------------------------------------------------ the recompute path
     def _recompute(self, gen: int, is_current: Callable[[], bool]) -> None:
+        """The one recompute path (runs on the worker thread only)."""
         if self._closed:
             return
+        try:
+            self._recompute_newest(gen, is_current)
+        except Exception as exc:  # a bug: tell the page, keep the state, log the traceback
+            self._show_error(f"internal error ({type(exc).__name__}: {exc})", gen)
+            raise
+
+    def _recompute_newest(self, gen: int, is_current: Callable[[], bool]) -> None:
         try:
             inputs = read_inputs(self.gui, self._profile)
             run_duration_s(inputs)  # an uploaded road too short for this speed fails here
