@@ -62,6 +62,7 @@ __all__ = [
 ]
 
 DEFAULT_TIME_STEP_S = 2e-4
+MIN_TIME_STEP_S = 1e-5
 MAX_DURATION_S = 600.0
 
 # Columns of the kernel's output array.
@@ -135,7 +136,7 @@ def _derivatives(y, zg, r, mode, sgn, c, dy):  # pragma: no cover - compiled
     return acc_s
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _run(h, n_steps, zg_half, consts, kind, coeffs):  # pragma: no cover - compiled
     """Integrate ``n_steps`` steps of size ``h``; ``zg_half`` holds z_g every h/2."""
     out = np.zeros((_N_OUT, n_steps + 1))
@@ -301,15 +302,49 @@ def _consts(params: SuspensionParams) -> NDArray[np.float64]:
     )
 
 
-def default_time_step(params: SuspensionParams, controller: Controller) -> float:
-    """Integration step [s]: 2e-4 s, at most L_i/R_max for switching controllers, ≥ 1e-5 s.
+def _fastest_rates(params: SuspensionParams, r_low: float) -> tuple[float, float]:
+    """(ω [rad/s], λ [1/s]): fastest oscillation and damping rate of the explicit part.
 
-    See the module docstring for why switching controllers need h ≤ L_i/R_max.
+    ω covers the wheel on k_t + k_s + k_a, the EMD mass on k_a, the body on k_s and the
+    coil–mass exchange Φ/√(L_i m); λ the damping (c_e + Φ²/R) of the relative EMD motion
+    (its current reaches the mechanics one stage late, so it counts as explicit).
     """
-    h = DEFAULT_TIME_STEP_S
-    if controller.kind != PASSIVE:
+    p = params
+    det = p.ms * p.m_emd + p.Ie * (p.ms + p.m_emd)  # of the 2×2 mass matrix
+    m_rel = det / (p.ms + p.m_emd)  # effective mass of z_sE = z_s − z_EMD
+    omega = max(
+        math.sqrt((p.kt + p.ks + p.ka) / p.mu),
+        math.sqrt(p.ka * (p.ms + p.Ie) / det),
+        math.sqrt(p.ks * (p.m_emd + p.Ie) / det),
+        p.phi / math.sqrt(p.Li * m_rel),
+    )
+    return omega, (p.ce + p.phi**2 / r_low) / m_rel
+
+
+def default_time_step(params: SuspensionParams, controller: Controller) -> float:
+    """Integration step h [s] for ``params`` and ``controller``.
+
+    2e-4 s, shortened where the parameters are stiffer than the paper's: to 1/ω and 1.5/λ of
+    the fastest oscillation and damping rate (accuracy and stability of the RK4 part), and, for
+    switching controllers, to the coil time constant L_i/R_max (see the module docstring).
+
+    Raises
+    ------
+    ValueError
+        If that step would be below :data:`MIN_TIME_STEP_S` (parameters too stiff to simulate).
+    """
+    switching = controller.kind != PASSIVE
+    omega, damping = _fastest_rates(params, params.R_min if switching else params.R)
+    h = min(DEFAULT_TIME_STEP_S, 1.0 / omega, 1.5 / damping)
+    if switching:
         h = min(h, params.Li / params.R_max)
-    return max(h, 1e-5)
+    if h < MIN_TIME_STEP_S:
+        raise ValueError(
+            f"these parameters are too stiff to simulate: they need a time step of {h:.2g} s, "
+            f"below the {MIN_TIME_STEP_S:g} s allowed (fastest rates ω = {omega:.3g} rad/s, "
+            f"λ = {damping:.3g} 1/s); lower phi or ce, or raise m_emd, Ie or Li"
+        )
+    return h
 
 
 def simulate(
@@ -359,7 +394,7 @@ def simulate(
         )
     if time_step_s is None:
         time_step_s = default_time_step(params, controller)
-    if not (math.isfinite(time_step_s) and 1e-5 <= time_step_s <= 1e-3):
+    if not (math.isfinite(time_step_s) and MIN_TIME_STEP_S <= time_step_s <= 1e-3):
         raise ValueError(f"time_step = {time_step_s!r} s is out of range: allowed 1e-5 … 1e-3 s")
     n_steps = max(round(duration / time_step_s), 1)
     h = duration / n_steps

@@ -175,7 +175,8 @@ def test_model_failure_shows_message_and_server_keeps_serving(shared_tab: Dashbo
     shared_tab.wait_up_to_date(after=n)
     if not shared_tab.number_box("Φ [N/A]").is_visible():
         page.get_by_text("Advanced parameters").click()
-    # Extreme but allowed values on which the time integration diverges (stiff EMD branch).
+    # Extreme but allowed values too stiff for the time integration (light EMD branch with a
+    # strong motor and heavy friction: it would need a step below 1e-5 s).
     for label, value in (("Φ [N/A]", "500"), ("I_e [kg]", "0.1"), ("m_EMD [kg]", "0.5")):
         box = shared_tab.number_box(label)
         box.fill(value)
@@ -184,7 +185,7 @@ def test_model_failure_shows_message_and_server_keeps_serving(shared_tab: Dashbo
     box.fill("5000")
     box.press("Enter")
     text = shared_tab.wait_status("time-domain simulation failed")
-    assert "diverged" in text and "keep the last valid result" in text
+    assert "too stiff to simulate" in text and "keep the last valid result" in text
     n = shared_tab.update_number()
     reset.click()
     shared_tab.wait_up_to_date(after=n)
