@@ -7,7 +7,14 @@ the time-domain ones, and drops a time-domain result as soon as a newer request 
 stale result never lands after a newer one. Every figure is stamped with its generation.
 
 The :class:`Animator` ticks at :data:`Animator.FPS` and moves a handful of scene nodes in one
-``client.atomic()`` batch; it sends nothing while paused. Both threads stop on disconnect.
+``client.atomic()`` batch; it sends nothing while paused. From the moment a control event
+arrives until the recomputed plots have been sent (plus :data:`Animator.HOLD_GRACE_S`) it is
+*held*: it sends no frames. viser's client renders continuously for 250 ms after every scene
+update, and with software WebGL each 3D frame takes ~55–80 ms of the browser's main thread
+(measured: the cost follows the page size, not the scene); holding lets that run out while the
+plots are drawn, and keeps the 3D view still during a drag so the plots follow the slider. The
+recomputed figures are flushed at once instead of waiting for viser's 1/60 s message window.
+Both threads stop on disconnect.
 """
 
 from __future__ import annotations
@@ -137,6 +144,11 @@ class Animator:
     """How often the time slider and the E(t) cursor follow the animation [s]."""
     READOUT_PERIOD_S = 0.1
     """How often the current/power label is rewritten [s]."""
+    HOLD_GRACE_S = 0.15
+    """Frames stay held this long after the recomputed plots were sent (the browser draws
+    them meanwhile) [s]."""
+    MAX_HOLD_S = 2.0
+    """A hold never lasts longer than this without a new control event [s]."""
 
     def __init__(self, session: ClientSession) -> None:
         self._session = session
@@ -146,7 +158,9 @@ class Animator:
         self.rate = 0.25
         self.time_s = 0.0
         self._dirty = True
+        self._hold_until = 0.0
         self.frames_sent = 0
+        self.frames_held = 0
         self._thread = threading.Thread(
             target=self._loop, name=f"animate-{session.client_id}", daemon=True
         )
@@ -179,6 +193,23 @@ class Animator:
         with self._lock:
             self.rate = float(rate)
 
+    def hold(self) -> None:
+        """Send no frames until :meth:`release` (or :data:`MAX_HOLD_S`); time stands still."""
+        with self._lock:
+            self._hold_until = time.monotonic() + self.MAX_HOLD_S
+
+    def release(self, grace_s: float | None = None) -> None:
+        """End a hold after ``grace_s`` [s] (default :data:`HOLD_GRACE_S`)."""
+        grace = self.HOLD_GRACE_S if grace_s is None else float(grace_s)
+        with self._lock:
+            self._hold_until = min(self._hold_until, time.monotonic() + grace)
+
+    @property
+    def held(self) -> bool:
+        """True while frames are held back."""
+        with self._lock:
+            return time.monotonic() < self._hold_until
+
     def redraw(self) -> None:
         """Draw the current frame again (new run, exaggeration, … while paused)."""
         with self._lock:
@@ -193,12 +224,16 @@ class Animator:
             now = time.monotonic()
             with self._lock:
                 dt, last = now - last, now
+                held = now < self._hold_until
                 playing, dirty = self.playing, self._dirty
-                self._dirty = False
-                if playing:
-                    self.time_s += dt * self.rate
+                if not held:
+                    self._dirty = False
+                    if playing:
+                        self.time_s += dt * self.rate
                 t = self.time_s
-            if playing or dirty:
+            if held:
+                self.frames_held += int(playing)
+            elif playing or dirty:
                 slow = now - last_slow >= self.SLOW_PERIOD_S or dirty
                 readout = now - last_readout >= self.READOUT_PERIOD_S or dirty
                 t = self._session.show_frame(t, readout=readout, follow=slow)
@@ -231,6 +266,7 @@ class ClientSession:
         self.client = client
         self.client_id = client.client_id
         self._view_lock = threading.RLock()
+        self._hold_lock = threading.Lock()
         self._profile: RoadProfile | None = None
         self._cache = TimeCache()
         self._freq: FrequencyOutputs | None = None
@@ -250,14 +286,14 @@ class ClientSession:
         self._connect_callbacks()
         self.worker.start()
         self.animator.start()
-        self.worker.request()
+        self.request_recompute()
 
     # ----------------------------------------------------------------- callbacks (cheap only)
     def _connect_callbacks(self) -> None:
         g = self.gui
 
         def recompute(_event: Any) -> None:
-            self.worker.request()
+            self.request_recompute()
 
         for handle in g.model_inputs():
             handle.on_update(recompute)
@@ -270,6 +306,12 @@ class ClientSession:
         g.rate.on_update(lambda _e: self.animator.set_rate(RATE_OPTIONS[self.gui.rate.value]))
         g.time.on_update(self._on_scrub)
         g.exaggeration.on_update(self._on_exaggeration)
+
+    def request_recompute(self) -> None:
+        """Ask the worker for a recompute and hold the animation until its plots are sent."""
+        with self._hold_lock:  # so the worker cannot release this hold for an older request
+            self.animator.hold()
+            self.worker.request()
 
     def _set_playing(self, playing: bool) -> None:
         self.animator.set_playing(playing)
@@ -322,7 +364,7 @@ class ClientSession:
         if self.gui.road.value != _CSV_LABEL:
             self.gui.road.value = _CSV_LABEL  # triggers the recompute
         else:
-            self.worker.request()
+            self.request_recompute()
 
     def _on_download(self, _event: Any) -> None:
         """Send this tab's scenario as JSON (``emd-lab sim --scenario FILE`` reruns it)."""
@@ -354,6 +396,10 @@ class ClientSession:
         except Exception as exc:  # a bug: tell the page, keep the state, log the traceback
             self._show_error(f"internal error ({type(exc).__name__}: {exc})", gen)
             raise
+        finally:
+            with self._hold_lock:
+                if is_current():  # every plot of the newest request is sent: resume
+                    self.animator.release()
 
     def _recompute_newest(self, gen: int, is_current: Callable[[], bool]) -> None:
         try:
@@ -370,6 +416,7 @@ class ClientSession:
             return
         t1 = time.perf_counter()
         self._land_frequency(gen, inputs, freq)
+        self.client.flush()  # send now, not at the end of viser's 1/60 s message window
         self.timings_ms["frequency"] = 1e3 * (t1 - t0)
         if not is_current():
             return
@@ -383,6 +430,7 @@ class ClientSession:
             return
         t3 = time.perf_counter()
         self._land_time(gen, inputs, result)
+        self.client.flush()
         self.timings_ms["time"] = 1e3 * (t3 - t2)
         self._show_ok(gen)
 
