@@ -6,14 +6,14 @@ import argparse
 import json
 import os
 from collections.abc import Callable
-from typing import Any
+from typing import IO, Any
 
 import numpy as np
 
 from model.controllers import CONTROLLER_LABELS, CONTROLLER_NAMES
 from model.road import ROAD_NAMES
 
-__all__ = ["register", "OUT_COLUMNS"]
+__all__ = ["register", "OUT_COLUMNS", "write_time_series"]
 
 OUT_COLUMNS = (
     "time_s",
@@ -162,25 +162,33 @@ def run_sim(args: argparse.Namespace) -> int:
     return 0
 
 
+def write_time_series(dest: str | IO[str], series: Any) -> None:
+    """Write a run's time series as CSV: a header of :data:`OUT_COLUMNS`, one row per sample.
+
+    Parameters
+    ----------
+    dest : str or text file
+        Path or open text stream (e.g. ``io.StringIO``).
+    series : object
+        Has one array attribute per name of :data:`OUT_COLUMNS`, all of the same length: a
+        ``model.simulation.SimulationResult`` (every integration step) or the dashboard's
+        reduced ``app.compute.ControllerRun``.
+
+    Raises
+    ------
+    OSError
+        If ``dest`` cannot be written.
+    """
+    table = np.column_stack(
+        [np.asarray(getattr(series, name), dtype=float) for name in OUT_COLUMNS]
+    )
+    np.savetxt(dest, table, delimiter=",", header=",".join(OUT_COLUMNS), comments="", fmt="%.9g")
+
+
 def _write_csv(path: str, result: Any) -> None:
     from app.cli import UsageError
 
-    table = np.column_stack(
-        [
-            result.time_s,
-            result.zg_m,
-            result.zs_m,
-            result.zemd_m,
-            result.zu_m,
-            result.body_acc_m_s2,
-            result.current_a,
-            result.capacitor_v,
-            result.resistance_ohm,
-        ]
-    )
     try:
-        np.savetxt(
-            path, table, delimiter=",", header=",".join(OUT_COLUMNS), comments="", fmt="%.9g"
-        )
+        write_time_series(path, result)
     except OSError as exc:
         raise UsageError(f"--out {path!r}: {exc.strerror}") from None

@@ -167,11 +167,16 @@ class ControllerRun:
     welch : WelchPsds
         Welch PSDs per Hz after the settling time.
     time_s : ndarray
-        Reduced time grid at :data:`ANIMATION_RATE_HZ` [s].
+        Reduced time grid at :data:`ANIMATION_RATE_HZ` [s]: every n-th integration step and
+        the final one (the last interval may be shorter).
     zg_m, zs_m, zemd_m, zu_m : ndarray
         Displacements on ``time_s`` [m].
+    body_acc_m_s2 : ndarray
+        Body acceleration on ``time_s`` [m/s²].
     current_a, capacitor_v : ndarray
         Coil current [A] and capacitor voltage E [V] on ``time_s``.
+    resistance_ohm : ndarray
+        Circuit resistance set by the controller on ``time_s`` [Ω].
     power_w : ndarray
         Mean mechanical power into the circuit over each reduced step [W].
     """
@@ -184,14 +189,19 @@ class ControllerRun:
     zs_m: NDArray[np.float64]
     zemd_m: NDArray[np.float64]
     zu_m: NDArray[np.float64]
+    body_acc_m_s2: NDArray[np.float64]
     current_a: NDArray[np.float64]
     capacitor_v: NDArray[np.float64]
+    resistance_ohm: NDArray[np.float64]
     power_w: NDArray[np.float64]
 
 
 def _reduce(result: SimulationResult) -> ControllerRun:
     stride = max(round(1.0 / (ANIMATION_RATE_HZ * result.time_step_s)), 1)
-    sl = slice(None, None, stride)
+    n = result.time_s.size
+    sl = np.arange(0, n, stride)
+    if sl[-1] != n - 1:  # keep the final state (final E of the metrics)
+        sl = np.append(sl, n - 1)
     t = result.time_s[sl]
     w = result.energy_mechanical_in_j[sl]
     power = np.empty_like(w)
@@ -201,13 +211,15 @@ def _reduce(result: SimulationResult) -> ControllerRun:
         controller=result.controller,
         metrics=simulation_metrics(result, settle_s=SETTLE_S),
         welch=welch_psds(result, settle_s=SETTLE_S),
-        time_s=t.copy(),
-        zg_m=result.zg_m[sl].copy(),
-        zs_m=result.zs_m[sl].copy(),
-        zemd_m=result.zemd_m[sl].copy(),
-        zu_m=result.zu_m[sl].copy(),
-        current_a=result.current_a[sl].copy(),
-        capacitor_v=result.capacitor_v[sl].copy(),
+        time_s=t,
+        zg_m=result.zg_m[sl],
+        zs_m=result.zs_m[sl],
+        zemd_m=result.zemd_m[sl],
+        zu_m=result.zu_m[sl],
+        body_acc_m_s2=result.body_acc_m_s2[sl],
+        current_a=result.current_a[sl],
+        capacitor_v=result.capacitor_v[sl],
+        resistance_ohm=result.resistance_ohm[sl],
         power_w=power,
     )
 
