@@ -13,9 +13,17 @@ from typing import Any
 import numpy as np
 
 from model.claims import Claim, evaluate_claims
-from model.paper import Table, frequency_sweeps, plan, time_comparison
+from model.paper import ExperimentPlan, Table, frequency_sweeps, plan, time_comparison
 
-__all__ = ["register", "reproduce", "write_table", "read_table", "claims_markdown"]
+__all__ = [
+    "register",
+    "reproduce",
+    "write_table",
+    "read_table",
+    "claims_table_markdown",
+    "claims_markdown",
+    "conditions_text",
+]
 
 
 def register(sub: Any) -> None:
@@ -72,6 +80,24 @@ def read_table(path: str) -> Table:
     return out
 
 
+VERDICT_RULE = (
+    "Verdict: *holds* when every comparison agrees with the claim, *partly* when at least "
+    "half do, *does not hold* otherwise."
+)
+
+
+def claims_table_markdown(claims: Sequence[Claim]) -> str:
+    """The claims as a markdown table: claim, statement, verdict, share, numbers, conditions."""
+    lines = [
+        "| claim | statement | verdict | share agreeing | numbers | conditions |",
+        "|---|---|---|---|---|---|",
+    ]
+    for c in claims:
+        cells = (c.key, c.text, f"**{c.verdict}**", f"{c.share:.0%}", c.evidence, c.conditions)
+        lines.append("| " + " | ".join(s.replace("|", "\\|") for s in cells) + " |")
+    return "\n".join(lines)
+
+
 def claims_markdown(claims: Sequence[Claim], conditions: str) -> str:
     """The claims report: one table row per claim with verdict, share and numbers."""
     lines = [
@@ -79,17 +105,25 @@ def claims_markdown(claims: Sequence[Claim], conditions: str) -> str:
         "",
         conditions,
         "",
-        "Verdict: *holds* when every comparison agrees with the claim, *partly* when at least "
-        "half do, *does not hold* otherwise. Computed by `emd-lab reproduce` from the CSV "
-        "files beside this report.",
+        f"{VERDICT_RULE} Computed by `emd-lab reproduce` from the CSV files beside this report.",
         "",
-        "| claim | statement | verdict | share agreeing | numbers | conditions |",
-        "|---|---|---|---|---|---|",
+        claims_table_markdown(claims),
     ]
-    for c in claims:
-        cells = (c.key, c.text, f"**{c.verdict}**", f"{c.share:.0%}", c.evidence, c.conditions)
-        lines.append("| " + " | ".join(s.replace("|", "\\|") for s in cells) + " |")
     return "\n".join(lines) + "\n"
+
+
+def conditions_text(exp: ExperimentPlan, quick: bool) -> str:
+    """One paragraph naming the conditions of a reproduction run (roads, speeds, seeds, …)."""
+    return (
+        f"Conditions: Figs. 4–9 on the smooth highway (C_sp = 4.8e-7, N = 2.1) at "
+        f"{', '.join(f'{v * 3.6:g}' for v in exp.sweep_speeds_m_s)} km/h; Figs. 13–18 on ISO "
+        f"8608 classes {', '.join(exp.roads)} at "
+        f"{', '.join(f'{v * 3.6:g}' for v in exp.time_speeds_m_s)} km/h, seeds "
+        f"{', '.join(map(str, exp.seeds))}, {exp.duration_s:g} s records (metrics after "
+        f"{exp.settle_s:g} s), paper parameters (k_a = 200 kN/m, L_i = 2 mH, c_cap = 10 F, "
+        f"R_min = 1.16 Ω, R_max = 5.5 Ω, R_c = 1.5 Ω; PEMSS R = 5.5 Ω)"
+        + (" — quick mode." if quick else ".")
+    )
 
 
 def reproduce(out_dir: str, quick: bool = False) -> list[Claim]:
@@ -119,16 +153,7 @@ def reproduce(out_dir: str, quick: bool = False) -> list[Claim]:
             write_png(spec, base + ".png")
             bar.update(1)
     claims = evaluate_claims(sweeps["R"], sweeps["Li"], runs)
-    conditions = (
-        f"Conditions: Figs. 4–9 on the smooth highway (C_sp = 4.8e-7, N = 2.1) at "
-        f"{', '.join(f'{v * 3.6:g}' for v in exp.sweep_speeds_m_s)} km/h; Figs. 13–18 on ISO "
-        f"8608 classes {', '.join(exp.roads)} at "
-        f"{', '.join(f'{v * 3.6:g}' for v in exp.time_speeds_m_s)} km/h, seeds "
-        f"{', '.join(map(str, exp.seeds))}, {exp.duration_s:g} s records (metrics after "
-        f"{exp.settle_s:g} s), paper parameters (k_a = 200 kN/m, L_i = 2 mH, c_cap = 10 F, "
-        f"R_min = 1.16 Ω, R_max = 5.5 Ω, R_c = 1.5 Ω; PEMSS R = 5.5 Ω)"
-        + (" — quick mode." if quick else ".")
-    )
+    conditions = conditions_text(exp, quick)
     with open(os.path.join(out_dir, "claims.md"), "w") as fh:
         fh.write(claims_markdown(claims, conditions))
     elapsed = time.perf_counter() - t0
