@@ -37,6 +37,7 @@ __all__ = [
     "metrics_markdown",
     "empty_figure",
     "PrebuiltFigure",
+    "message_annotation",
 ]
 
 FREQ_RANGE_HZ = (0.1, 100.0)
@@ -241,19 +242,21 @@ def empty_figure(kind: str, message: str = "computing…") -> PrebuiltFigure:
     """Placeholder shown until the first result lands."""
     template = {"bode": _BODE_LAYOUT, "psd": _PSD_LAYOUT, "voltage": _VOLTAGE_LAYOUT}[kind]
     layout = _layout(template, 0)
-    layout["annotations"] = [
-        *layout.get("annotations", []),
-        {
-            "text": message,
-            "xref": "paper",
-            "yref": "paper",
-            "x": 0.5,
-            "y": 0.5,
-            "showarrow": False,
-            "font": {"size": 12, "color": "#888"},
-        },
-    ]
+    layout["annotations"] = [*layout.get("annotations", []), message_annotation(message)]
     return _figure([], layout)
+
+
+def message_annotation(message: str) -> dict[str, Any]:
+    """A grey plotly annotation with ``message`` in the middle of an empty plot."""
+    return {
+        "text": message,
+        "xref": "paper",
+        "yref": "paper",
+        "x": 0.5,
+        "y": 0.5,
+        "showarrow": False,
+        "font": {"size": 12, "color": "#888"},
+    }
 
 
 def bode_figure(freq: FrequencyOutputs, gen: int = 0) -> PrebuiltFigure:

@@ -13,8 +13,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from app.about import ABOUT_MARKDOWN
-from app.compute import CSV_ROAD, Inputs
+from app.cli_sim import OUT_COLUMNS
+from app.compute import ANIMATION_RATE_HZ, CSV_ROAD, Inputs
 from app.figures import empty_figure
+from app.paper_data import FIGURE_BUTTONS, paper_placeholder
 from model.controllers import CONTROLLER_LABELS, CONTROLLER_NAMES
 from model.params import PARAM_DESCRIPTIONS, SuspensionParams
 from model.road import ISO_CLASSES, ROAD_NAMES
@@ -32,6 +34,9 @@ __all__ = [
     "build_gui",
     "read_inputs",
     "reset_to_paper",
+    "check_control_ranges",
+    "apply_controls",
+    "PAPER_COMPUTING",
 ]
 
 _PAPER = SuspensionParams()
@@ -134,6 +139,20 @@ CSV_FORMAT_HINT = (
 )
 
 
+SCENARIO_HINT = (
+    "A scenario JSON downloaded from this page (or written for `emd-lab sim --scenario`): "
+    "sets every parameter, the strategy, the road and its seed; a stored road profile loads "
+    "like an uploaded CSV."
+)
+SERIES_HINT = (
+    f"Time series of the animated strategy, columns {', '.join(OUT_COLUMNS)} — at the run's "
+    f"stored resolution, {ANIMATION_RATE_HZ:g} Hz (every n-th integration step, plus the final "
+    "one); `emd-lab sim --scenario FILE --out series.csv` writes every step"
+)
+PAPER_COMPUTING = "*computing the paper's figures…*"
+"""What the Paper tab says until the server's paper data are ready."""
+
+
 class InputError(ValueError):
     """A control holds a value the model cannot use; the message is shown in the page."""
 
@@ -152,6 +171,9 @@ class DashboardGui:
     advanced: dict[str, Any]
     reset: Any
     download: Any
+    series_download: Any
+    scenario_upload: Any
+    scenario_info: Any
     play: Any
     rate: Any
     time: Any
@@ -160,6 +182,11 @@ class DashboardGui:
     psd: Any
     voltage: Any
     metrics: Any
+    paper_status: Any
+    paper_buttons: Any
+    paper_note: Any
+    paper_plot: Any
+    paper_claims: Any
     panels: tuple[Any, ...] = field(default=())
 
     def numeric_controls(self) -> dict[str, Any]:
@@ -286,6 +313,14 @@ def build_gui(gui: Any) -> DashboardGui:
         hint="Parameters, strategy and road of this tab; rerun it with "
         "`emd-lab sim --scenario FILE`",
     )
+    series_download = gui.add_button(
+        "Download time series (CSV)", icon="file-download", color="gray", hint=SERIES_HINT
+    )
+    scenario_upload = gui.add_upload_button(
+        "Load scenario (JSON)", icon="file-upload", color="gray",
+        mime_type=".json,application/json", hint=SCENARIO_HINT,
+    )  # fmt: skip
+    scenario_info = gui.add_markdown("")
 
     # Place the panels before filling them: a placement after the plots re-mounts them.
     freq_panel = gui.add_panel()
@@ -299,6 +334,18 @@ def build_gui(gui: Any) -> DashboardGui:
     with time_panel.add_tab("Time domain", icon="bolt"):
         voltage = gui.add_plotly(empty_figure("voltage"), aspect=0.5)
         metrics = gui.add_markdown("*computing…*")
+    with time_panel.add_tab("Paper", icon="file-text"):
+        paper_status = gui.add_markdown(PAPER_COMPUTING)
+        paper_buttons = gui.add_button_group(
+            "paper figure",
+            tuple(FIGURE_BUTTONS),
+            hint="Set this tab's controls to the figure's conditions and show the figure",
+        )
+        paper_note = gui.add_markdown("")
+        paper_plot = gui.add_plotly(
+            paper_placeholder("choose a figure above"), aspect=0.75, visible=False
+        )
+        paper_claims = gui.add_markdown("")
     with time_panel.add_tab("About the model", icon="info-circle"):
         gui.add_markdown(ABOUT_MARKDOWN)
     return DashboardGui(
@@ -312,6 +359,9 @@ def build_gui(gui: Any) -> DashboardGui:
         advanced=advanced,
         reset=reset,
         download=download,
+        series_download=series_download,
+        scenario_upload=scenario_upload,
+        scenario_info=scenario_info,
         play=play,
         rate=rate,
         time=time,
@@ -320,6 +370,11 @@ def build_gui(gui: Any) -> DashboardGui:
         psd=psd,
         voltage=voltage,
         metrics=metrics,
+        paper_status=paper_status,
+        paper_buttons=paper_buttons,
+        paper_note=paper_note,
+        paper_plot=paper_plot,
+        paper_claims=paper_claims,
         panels=(freq_panel, time_panel),
     )
 
@@ -375,3 +430,68 @@ def reset_to_paper(gui: DashboardGui) -> None:
     r_c.min, r_c.max = lo, hi
     for name, handle in gui.numeric_controls().items():
         handle.value = _spec(name).default
+
+
+def _display(spec: ControlSpec, si_value: float) -> float:
+    return round(si_value / spec.to_si, 10)
+
+
+def check_control_ranges(params: SuspensionParams) -> None:
+    """Check that every parameter fits its control (display range, R_c inside its slider).
+
+    Raises
+    ------
+    InputError
+        Naming the control, the value and the allowed range.
+    """
+    for name in (*(s.name for s in SLIDERS), *(s.name for s in ADVANCED)):
+        spec = _spec(name)
+        value = _display(spec, getattr(params, name))
+        if name == "R_c":
+            lo, hi = r_c_bounds(params.R_min, params.R_max)
+            if not lo - 1e-9 <= value <= hi + 1e-9:
+                raise InputError(
+                    f"{spec.label} = {value:g} does not fit the dashboard's R_c slider: allowed "
+                    f"{lo:g} … {hi:g} for R_min = {params.R_min:g} Ω, R_max = {params.R_max:g} Ω"
+                )
+            continue
+        spec.check(value)
+
+
+def apply_controls(
+    gui: DashboardGui, params: SuspensionParams, controller: str, road: str, seed: int
+) -> None:
+    """Set every model control of the tab: parameters, strategy, road and seed.
+
+    Parameters
+    ----------
+    gui : DashboardGui
+    params : SuspensionParams
+        SI values; checked with :func:`check_control_ranges` first.
+    controller : str
+        ``"passive"``, ``"hybrid"`` or ``"skyhook"``.
+    road : str
+        A key of :data:`ROAD_OPTIONS` values (``"smooth-highway"``, ``"A"`` … ``"H"``, ``"csv"``).
+    seed : int
+
+    Raises
+    ------
+    InputError
+        If a value does not fit its control; nothing is changed then.
+    """
+    check_control_ranges(params)
+    road_label = next((lab for lab, key in ROAD_OPTIONS.items() if key == road), None)
+    strategy_label = next((lab for lab, key in STRATEGY_OPTIONS.items() if key == controller), None)
+    if road_label is None or strategy_label is None:
+        raise InputError(f"unknown road {road!r} or strategy {controller!r}")
+    controls = gui.numeric_controls()
+    for name in ("R_min", "R_max"):  # first: setting them moves the R_c slider's range
+        controls[name].value = _display(_spec(name), getattr(params, name))
+    lo, hi = r_c_bounds(params.R_min, params.R_max)
+    r_c = gui.sliders["R_c"]
+    r_c.min, r_c.max = lo, hi
+    for name, handle in controls.items():
+        handle.value = _display(_spec(name), getattr(params, name))
+    gui.strategy.value = strategy_label
+    gui.road.value = road_label
+    gui.seed.value = int(seed)

@@ -2,7 +2,9 @@
 
 Each browser tab gets its own :class:`app.session.ClientSession` (GUI, scene, results, a
 recompute worker and an animation thread), made in ``on_client_connect`` and closed in
-``on_client_disconnect``. Nothing per-tab lives in ``server.gui`` / ``server.scene``.
+``on_client_disconnect``. Nothing per-tab lives in ``server.gui`` / ``server.scene``. The one
+shared thing is :class:`app.paper_data.PaperData`: the paper's figures and claims, computed
+once in a background thread at start and then read-only.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ import time
 
 import viser
 
+from app.paper_data import PaperData
 from app.session import ClientSession
 
 __all__ = [
@@ -110,9 +113,14 @@ class DashboardServer:
         TCP port; a taken port raises :class:`PortInUseError`.
     warm_up : bool
         Compile / load the simulation kernel in a background thread at start.
+    paper : bool
+        Compute the paper's figures and claims (the "Paper" tab) once, in a background thread
+        started after the warm-up; shared read-only by every tab.
     """
 
-    def __init__(self, host: str = "127.0.0.1", port: int = 8080, warm_up: bool = True) -> None:
+    def __init__(
+        self, host: str = "127.0.0.1", port: int = 8080, warm_up: bool = True, paper: bool = True
+    ) -> None:
         check_port_free(host, port)
         tune_malloc()
         self.sessions: dict[int, ClientSession] = {}
@@ -123,6 +131,9 @@ class DashboardServer:
             threading.Thread(target=self._warm_up, name="warm-up", daemon=True).start()
         else:
             self.warm.set()
+        self.paper: PaperData | None = PaperData(quick=True, after=self.warm) if paper else None
+        if self.paper is not None:
+            self.paper.start()
         self.server = viser.ViserServer(host=host, port=port, label="EMD Suspension Lab",
                                         verbose=False)  # fmt: skip
         if self.server.get_port() != port:  # lost a race for the port: never move silently
@@ -155,7 +166,7 @@ class DashboardServer:
         return f"http://{shown}:{self.port}"
 
     def _on_connect(self, client: viser.ClientHandle) -> None:
-        session = ClientSession(client)
+        session = ClientSession(client, paper=self.paper)
         with self._lock:
             gone = client.client_id in self._gone
             self._gone.discard(client.client_id)

@@ -19,6 +19,7 @@ Both threads stop on disconnect.
 
 from __future__ import annotations
 
+import io
 import logging
 import math
 import threading
@@ -26,6 +27,7 @@ import time
 from collections.abc import Callable
 from typing import Any
 
+from app.cli_sim import write_time_series
 from app.compute import (
     CSV_ROAD,
     SETTLE_S,
@@ -38,20 +40,24 @@ from app.compute import (
     passive_key,
     run_duration_s,
 )
-from app.figures import bode_figure, metrics_markdown, psd_figure, voltage_figure
+from app.figures import SHORT_LABELS, bode_figure, metrics_markdown, psd_figure, voltage_figure
 from app.gui import (
     RATE_OPTIONS,
     ROAD_OPTIONS,
     DashboardGui,
     InputError,
+    apply_controls,
     build_gui,
+    check_control_ranges,
     r_c_bounds,
     read_inputs,
     reset_to_paper,
 )
+from app.paper_data import FIGURE_BUTTONS, FIGURE_CONDITIONS, PaperData, paper_placeholder
 from app.scene import QuarterCarScene, frame_at
+from model.params import SuspensionParams
 from model.road_profile import RoadProfile, RoadProfileError, load_profile_csv
-from model.scenario import Scenario, scenario_to_json
+from model.scenario import Scenario, ScenarioError, scenario_from_json, scenario_to_json
 
 __all__ = ["RecomputeWorker", "Animator", "ClientSession"]
 
@@ -260,9 +266,11 @@ class ClientSession:
     ----------
     client : viser.ClientHandle
         The tab; its ``client.gui`` and ``client.scene`` are private to it.
+    paper : PaperData, optional
+        The server's shared paper data (the "Paper" tab); without it the tab says so.
     """
 
-    def __init__(self, client: Any) -> None:
+    def __init__(self, client: Any, paper: PaperData | None = None) -> None:
         self.client = client
         self.client_id = client.client_id
         self._view_lock = threading.RLock()
@@ -274,6 +282,10 @@ class ClientSession:
         self._time_gen = 0
         self._shown: dict[str, object] = {}
         self._closed = False
+        self._applying = threading.local()  # set while this thread sets many controls at once
+        self._paper = paper
+        self._paper_key: str | None = None
+        self._paper_cancel: Callable[[], None] | None = None
         self.last_error: str | None = None
         self.timings_ms: dict[str, float] = {}
         client.camera.position = (1.05, -2.2, 1.1)
@@ -287,13 +299,18 @@ class ClientSession:
         self.worker.start()
         self.animator.start()
         self.request_recompute()
+        if paper is None:
+            self.gui.paper_status.content = "*the paper's figures are not computed by this server*"
+        else:
+            self._paper_cancel = paper.subscribe(self._on_paper_ready)
 
     # ----------------------------------------------------------------- callbacks (cheap only)
     def _connect_callbacks(self) -> None:
         g = self.gui
 
         def recompute(_event: Any) -> None:
-            self.request_recompute()
+            if not getattr(self._applying, "active", False):  # else one request at the end
+                self.request_recompute()
 
         for handle in g.model_inputs():
             handle.on_update(recompute)
@@ -302,6 +319,9 @@ class ClientSession:
         g.upload.on_upload(self._on_upload)
         g.reset.on_click(lambda _e: reset_to_paper(self.gui))
         g.download.on_click(self._on_download)
+        g.series_download.on_click(self._on_series_download)
+        g.scenario_upload.on_upload(self._on_scenario_upload)
+        g.paper_buttons.on_click(self._on_paper_button)
         g.play.on_click(lambda _e: self._set_playing(not self.animator.playing))
         g.rate.on_update(lambda _e: self.animator.set_rate(RATE_OPTIONS[self.gui.rate.value]))
         g.time.on_update(self._on_scrub)
@@ -385,6 +405,131 @@ class ClientSession:
         self.client.send_file_download(
             "emd-lab-scenario.json", scenario_to_json(scenario).encode(), save_immediately=True
         )
+
+    def _on_series_download(self, _event: Any) -> None:
+        """Send the animated strategy's time series (the run on screen) as CSV."""
+        with self._view_lock:
+            result = self._time
+        if result is None:
+            self._show_error("no time-domain result yet: wait for “up to date”", notify=True)
+            return
+        run = result.run
+        text = io.StringIO()
+        write_time_series(text, run)
+        name = f"emd-lab-{SHORT_LABELS[run.controller]}-time-series.csv"
+        self.client.send_file_download(name, text.getvalue().encode(), save_immediately=True)
+
+    def _apply_controls(
+        self,
+        params: SuspensionParams,
+        controller: str,
+        road: str,
+        seed: int,
+        profile: RoadProfile | None = None,
+    ) -> None:
+        """Set every model control at once and recompute once (a scenario, a paper figure).
+
+        Raises
+        ------
+        InputError
+            If a value does not fit its control; nothing is changed then.
+        """
+        check_control_ranges(params)
+        self._applying.active = True
+        try:
+            if profile is not None:
+                self._profile = profile
+            apply_controls(self.gui, params, controller, road, seed)
+        finally:
+            self._applying.active = False
+        self.request_recompute()
+
+    def _on_scenario_upload(self, _event: Any) -> None:
+        """Load a scenario JSON: validate it completely, then set every control."""
+        uploaded = self.gui.scenario_upload.value
+        name = uploaded.name or "scenario"
+        try:
+            scenario = scenario_from_json(bytes(uploaded.content))
+            road = CSV_ROAD if scenario.profile is not None else scenario.road
+            inputs = Inputs(scenario.params, scenario.controller, road, scenario.seed,
+                            scenario.profile)  # fmt: skip
+            duration = run_duration_s(inputs)  # a stored road too short for its speed fails
+            self._apply_controls(
+                scenario.params, scenario.controller, road, scenario.seed, scenario.profile
+            )
+        except (ScenarioError, InputError, RoadProfileError, ValueError) as exc:
+            message = f"Scenario {name} rejected — {exc}"
+            self.gui.scenario_info.content = f"**⚠ {message}.** Nothing was changed."
+            self._show_error(message, self.worker.generation, notify=True)
+            return
+        notes = []
+        if scenario.profile is not None:
+            p = scenario.profile
+            unit = "m" if p.axis == "distance" else "s"
+            self.gui.road_info.content = (
+                f"Loaded road **{p.name}** from {name}: {p.x.size} samples over "
+                f"{p.x[-1] - p.x[0]:.4g} {unit} ({p.axis})."
+            )
+            notes.append(f"its road profile {p.name}")
+        if abs(scenario.duration_s - duration) > 1e-9 or scenario.settle_s != SETTLE_S:
+            notes.append(
+                f"the dashboard simulates {duration:g} s with metrics after {SETTLE_S:g} s "
+                f"(the file's {scenario.duration_s:g} s / {scenario.settle_s:g} s apply to "
+                "`emd-lab sim --scenario`)"
+            )
+        extra = f" — {'; '.join(notes)}" if notes else ""
+        self.gui.scenario_info.content = f"Loaded scenario **{name}**{extra}."
+
+    # ------------------------------------------------------------------ the Paper tab
+    def _on_paper_button(self, _event: Any) -> None:
+        """Set the controls to a figure's conditions and show the figure (if computed)."""
+        label = self.gui.paper_buttons.value
+        key = FIGURE_BUTTONS.get(label)
+        if key is None:
+            return
+        cond = FIGURE_CONDITIONS[key]
+        try:
+            self._apply_controls(cond.params, cond.controller, cond.road, cond.seed)
+        except InputError as exc:  # the paper's values always fit: a bug
+            self._show_error(f"cannot set the conditions of {label}: {exc}", notify=True)
+            return
+        self._paper_key = key
+        self.gui.paper_note.content = f"**{label}** — controls set to: {cond.note}"
+        self._show_paper_figure()
+
+    def _show_paper_figure(self) -> None:
+        key = self._paper_key
+        if key is None or self._closed:
+            return
+        plot = self.gui.paper_plot
+        results = self._paper.get() if self._paper is not None else None
+        if results is not None:
+            plot.figure = results.figures[key]
+        elif self._paper is not None and self._paper.ready:
+            plot.figure = paper_placeholder("the paper's figures could not be computed")
+        else:
+            plot.figure = paper_placeholder("computing the paper's figures…")
+        plot.visible = True
+
+    def _on_paper_ready(self) -> None:
+        """Called once the server's paper data are ready (on the paper thread)."""
+        if self._closed or self._paper is None:
+            return
+        results = self._paper.get()
+        g = self.gui
+        if results is None:
+            g.paper_status.content = (
+                f"**⚠ the paper's figures could not be computed** ({self._paper.error}); "
+                "the rest of the dashboard works as usual."
+            )
+        else:
+            g.paper_status.content = (
+                "Each button sets this tab's controls to the figure's conditions and shows the "
+                "figure, drawn from the experiments this server ran at start "
+                f"({results.elapsed_s:.1f} s)."
+            )
+            g.paper_claims.content = results.claims_markdown
+        self._show_paper_figure()
 
     # ------------------------------------------------------------------ the recompute path
     def _recompute(self, gen: int, is_current: Callable[[], bool]) -> None:
@@ -535,6 +680,8 @@ class ClientSession:
     def close(self) -> None:
         """Stop both threads and drop the results (on disconnect)."""
         self._closed = True
+        if self._paper_cancel is not None:
+            self._paper_cancel()
         self.worker.stop()
         self.animator.stop()
         self._cache.clear()

@@ -229,7 +229,7 @@ def main(argv: list[str] | None = None) -> int:
 
     report: dict[str, Any] = {"animation": "playing" if args.playing else "paused"}
     with tempfile.TemporaryDirectory() as tmp:
-        server = ServerProcess(Path(tmp) / "server.log")
+        server = ServerProcess(Path(tmp) / "server.log", wait_paper=True)
         try:
             with sync_playwright() as pw:
                 browser = launch_chromium(pw)

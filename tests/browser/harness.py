@@ -33,6 +33,19 @@ CHROMIUM_FLAGS = [
     "--disable-sync",
 ]
 SIX_SLIDERS = ("R [Ω]", "L_i [mH]", "k_a [kN/m]", "α [–]", "R_c [Ω]", "speed [km/h]")
+ADVANCED_LABELS = (
+    "m_s [kg]",
+    "m_u [kg]",
+    "k_s [kN/m]",
+    "k_t [kN/m]",
+    "Φ [N/A]",
+    "I_e [kg]",
+    "c_e [N·s/m]",
+    "m_EMD [kg]",
+    "c_cap [F]",
+    "R_min [Ω]",
+    "R_max [Ω]",
+)
 _UPDATE_RE = re.compile(r"\(update (\d+)\)")
 
 
@@ -57,9 +70,20 @@ class ServerProcess:
         File receiving the server's output.
     port : int, optional
         Default: a free port.
+    timeout_s : float
+        How long to wait for the server to be ready.
+    wait_paper : bool
+        Also wait until the paper's figures (the "Paper" tab) are computed, so that this
+        background work does not overlap a measurement.
     """
 
-    def __init__(self, log_path: Path, port: int | None = None, timeout_s: float = 60.0) -> None:
+    def __init__(
+        self,
+        log_path: Path,
+        port: int | None = None,
+        timeout_s: float = 60.0,
+        wait_paper: bool = False,
+    ) -> None:
         self.port = port or free_port()
         self.url = f"http://127.0.0.1:{self.port}"
         self.log_path = Path(log_path)
@@ -77,7 +101,8 @@ class ServerProcess:
             if self.proc.poll() is not None:
                 raise RuntimeError(f"server exited early:\n{self.log_text()}")
             text = self.log_text()
-            if "dashboard: http" in text and "simulation kernel ready" in text:
+            ready = "dashboard: http" in text and "simulation kernel ready" in text
+            if ready and (not wait_paper or "paper figures ready" in text):
                 return
             time.sleep(0.1)
         self.stop()
@@ -197,6 +222,35 @@ class DashboardPage:
         """A number input labelled ``label``."""
         return self.page.locator(f'[id="{self.control_id(label)}"]')
 
+    def file_input(self, accept: str) -> Any:
+        """The hidden file input of an upload button, told apart by its ``accept`` types
+        (``".csv,text/csv"``: road CSV; ``".json,application/json"``: scenario)."""
+        return self.page.locator(f'input[type="file"][accept="{accept}"]')
+
+    def select(self, label: str, option: str) -> None:
+        """Choose ``option`` (exact text) in the dropdown labelled ``label``."""
+        self.page.locator(f'[id="{self.control_id(label)}"]').click()
+        self.page.get_by_role("option", name=option, exact=True).click()
+
+    def dropdown_value(self, label: str) -> str:
+        """Text shown by the dropdown labelled ``label``."""
+        return str(self.page.locator(f'[id="{self.control_id(label)}"]').input_value())
+
+    def show_tab(self, name: str) -> None:
+        """Bring the panel tab ``name`` (e.g. ``"Paper"``) to the front."""
+        tab = self.page.get_by_role("tab").filter(has=self.page.get_by_text(name, exact=True))
+        tab.click()
+
+    def metrics_table(self) -> list[list[str]]:
+        """The time-domain metrics readout as rows of cells (header row first)."""
+        rows = self.page.evaluate(
+            """() => { const t = [...document.querySelectorAll('table')]
+                 .find(t => t.textContent.includes('final E [V]'));
+               if (!t) return [];
+               return [...t.rows].map(r => [...r.cells].map(c => c.textContent.trim())); }"""
+        )
+        return [list(r) for r in rows]
+
     def step_slider(self, label: str, key: str = "ArrowRight") -> None:
         """Move a slider one step with the keyboard."""
         thumb = self.slider_thumb(label)
@@ -230,6 +284,22 @@ class DashboardPage:
                 return int(m.group(1))
             time.sleep(0.05)
         raise TimeoutError(f"no update after #{after} within {timeout_s} s; status: {text!r}")
+
+    def wait_settled(self, after: int = 0, quiet_s: float = 0.4, timeout_s: float = 30.0) -> int:
+        """Wait for an update newer than ``after``, then until the status stays "up to date"
+        with the same update number for ``quiet_s`` (several control changes in a row)."""
+        deadline = time.monotonic() + timeout_s
+        last = self.wait_up_to_date(after=after, timeout_s=timeout_s)
+        stable_since = time.monotonic()
+        while time.monotonic() - stable_since < quiet_s:
+            if time.monotonic() > deadline:
+                raise TimeoutError(f"updates never settled; status: {self.status_text()!r}")
+            time.sleep(0.05)
+            text = self.status_text()
+            now = self.update_number()
+            if now != last or "up to date" not in text:
+                last, stable_since = now, time.monotonic()
+        return last
 
     def wait_status(self, pattern: str, timeout_s: float = 15.0) -> str:
         """Wait until the status line matches the regular expression ``pattern``."""

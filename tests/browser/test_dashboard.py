@@ -15,7 +15,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.browser.harness import SIX_SLIDERS, DashboardPage, ServerProcess, trace_hashes
+from tests.browser.harness import (
+    ADVANCED_LABELS,
+    SIX_SLIDERS,
+    DashboardPage,
+    ServerProcess,
+    trace_hashes,
+)
 
 pytestmark = pytest.mark.browser
 
@@ -26,19 +32,6 @@ OTHER_CONTROLS = (
     "playback rate",
     "time [s]",
     "motion exaggeration [×]",
-)
-ADVANCED_LABELS = (
-    "m_s [kg]",
-    "m_u [kg]",
-    "k_s [kN/m]",
-    "k_t [kN/m]",
-    "Φ [N/A]",
-    "I_e [kg]",
-    "c_e [N·s/m]",
-    "m_EMD [kg]",
-    "c_cap [F]",
-    "R_min [Ω]",
-    "R_max [Ω]",
 )
 
 
@@ -53,8 +46,10 @@ def test_page_loads_with_every_control(shared_tab: DashboardPage) -> None:
     labels = {t.strip() for t in _labels(shared_tab)}
     missing = [x for x in (*SIX_SLIDERS, *OTHER_CONTROLS, *ADVANCED_LABELS) if x not in labels]
     assert not missing, f"controls missing from the page: {missing}; found {sorted(labels)}"
-    for button in ("Upload road CSV", "Reset to the paper's values", "Play"):
-        assert page.get_by_role("button", name=button).count() == 1, button
+    buttons = ("Upload road CSV", "Reset to the paper's values", "Play", "Download scenario (JSON)",
+               "Download time series (CSV)", "Load scenario (JSON)")  # fmt: skip
+    for button in buttons:
+        assert page.get_by_role("button", name=button, exact=True).count() == 1, button
     for kind in ("bode", "psd", "voltage"):
         fp = shared_tab.fingerprint(kind)
         assert fp is not None and fp["traces"], kind
@@ -234,7 +229,7 @@ def test_two_tabs_are_independent(open_dashboard) -> None:
 def test_bad_csv_shows_error_and_a_good_one_loads(shared_tab: DashboardPage, tmp_path) -> None:
     tab = shared_tab
     before = tab.snapshot()
-    upload = tab.page.locator('input[type="file"]')
+    upload = tab.file_input(".csv,text/csv")
     bad = tmp_path / "bad.csv"
     bad.write_text("distance_m,height\n0,0\n1,0.01\n")
     upload.set_input_files(str(bad))
