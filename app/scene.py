@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 
 from app.compute import ControllerRun
 
-__all__ = ["Frame", "QuarterCarScene", "frame_at", "helix_segments", "current_color"]
+__all__ = ["Frame", "QuarterCarScene", "frame_at", "helix_points", "helix_tube", "current_color"]
 
 WHEEL_RADIUS = 0.30
 HUB_Z = WHEEL_RADIUS  # static hub height above the road [m]
@@ -36,7 +36,7 @@ EMD_X = 0.20  # EMD column (+x), suspension spring at −x
 SPRING_X = -0.20
 ROAD_HALF_WIDTH = 0.45
 # Shadows cost a shadow-map pass per frame: far too slow in software WebGL (SwiftShader).
-_NO_SHADOW = {"cast_shadow": False, "receive_shadow": False}
+_NO_SHADOW = {"cast_shadow": False, "receive_shadow": False, "material": "toon5"}
 LEAD_M = 15.0  # flat road before and after the profile [m]
 
 
@@ -79,10 +79,10 @@ def frame_at(run: ControllerRun, speed_m_s: float, time_s: float) -> Frame:
     )
 
 
-def helix_segments(
+def helix_points(
     coils: int = 7, radius: float = 0.05, points_per_coil: int = 14, direction: float = 1.0
-) -> NDArray[np.float32]:
-    """A unit-length helix along z (0 → ``direction``) as line segments, shape (N, 2, 3).
+) -> NDArray[np.float64]:
+    """Centre line of a unit-length helix along z (0 → ``direction``), shape (N, 3).
 
     Scaled along z by the spring's length, its coils stretch and compress. Short straight
     ends stand for the spring seats.
@@ -94,7 +94,39 @@ def helix_segments(
     pts = np.stack([radius * np.cos(angle), radius * np.sin(angle), z], axis=1)
     pts = np.vstack([[radius, 0.0, 0.0], pts, [pts[-1, 0], pts[-1, 1], 1.0]])
     pts[:, 2] *= direction
-    return np.stack([pts[:-1], pts[1:]], axis=1).astype(np.float32)
+    return pts
+
+
+def helix_tube(
+    centre: NDArray[np.float64], wire_radius: float, rest_length: float, sides: int = 6
+) -> tuple[NDArray[np.float32], NDArray[np.uint32]]:
+    """A tube of ``wire_radius`` [m] around a unit-length helix (vertices, faces).
+
+    The mesh is drawn with a z scale equal to the spring's length; the wire's vertical
+    extent is divided by ``rest_length`` [m] so that the wire is round at rest. A mesh, not
+    fat line segments: those cost ~15 ms per frame in software WebGL.
+    """
+    tangent = np.gradient(centre, axis=0)
+    tangent[:, 2] *= rest_length  # the tube is round in the scaled (shown) coordinates
+    tangent /= np.linalg.norm(tangent, axis=1, keepdims=True)
+    radial = centre * np.array([1.0, 1.0, 0.0])
+    radial /= np.linalg.norm(radial, axis=1, keepdims=True)
+    normal = np.cross(tangent, radial)
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    radial = np.cross(normal, tangent)
+    phi = 2.0 * np.pi * np.arange(sides) / sides
+    offsets = wire_radius * (
+        np.cos(phi)[None, :, None] * radial[:, None, :]
+        + np.sin(phi)[None, :, None] * normal[:, None, :]
+    )
+    offsets[..., 2] /= rest_length
+    verts = (centre[:, None, :] + offsets).reshape(-1, 3).astype(np.float32)
+    ring = np.arange(centre.shape[0] - 1, dtype=np.uint32)[:, None] * sides
+    j = np.arange(sides, dtype=np.uint32)[None, :]
+    a, b = ring + j, ring + (j + 1) % sides
+    c, d = a + sides, b + sides
+    faces = np.concatenate([np.stack([a, b, c], -1), np.stack([b, d, c], -1)]).reshape(-1, 3)
+    return verts, faces.astype(np.uint32)
 
 
 def current_color(current_a: float, scale_a: float) -> tuple[int, int, int]:
@@ -181,19 +213,11 @@ class QuarterCarScene:
         # Cheap lighting: the default image-based environment map costs ~25 ms per frame in
         # software WebGL; a hemisphere light plus the default lights look nearly the same.
         s.configure_environment_map(None)
-        s.configure_default_lights(enabled=True, cast_shadow=False)
+        s.configure_default_lights(enabled=False, cast_shadow=False)
         s.add_light_hemisphere(
-            "/hemisphere", sky_color=(255, 255, 255), ground_color=(120, 120, 130), intensity=2.0
+            "/hemisphere", sky_color=(255, 255, 255), ground_color=(120, 120, 130), intensity=1.6
         )
-        s.add_grid(
-            "/grid",
-            width=12.0,
-            height=6.0,
-            plane="xy",
-            position=(0.0, 0.0, -0.25),
-            cell_color=(225, 225, 225),
-            section_color=(200, 200, 200),
-        )
+        s.add_light_directional("/sun", intensity=2.0, position=(1.5, -3.0, 4.0))
         self.road = s.add_frame("/car/road", show_axes=False)
         self.wheel = s.add_frame("/car/wheel", show_axes=False, position=(0.0, 0.0, HUB_Z))
         q_wheel = (math.cos(math.pi / 4), math.sin(math.pi / 4), 0.0, 0.0)  # axis along y
@@ -222,34 +246,19 @@ class QuarterCarScene:
             position=(0.0, 0.0, HUB_TOP - 0.05),
             **_NO_SHADOW,
         )
-        self.tyre_spring = s.add_line_segments(
-            "/car/wheel/tyre_spring",
-            helix_segments(coils=5, radius=0.045, direction=-1.0),
-            colors=(200, 90, 20),
-            thickness=2.5,
-            thickness_units="screen",
-            position=(0.0, -0.16, 0.0),
-            scale=(1.0, 1.0, HUB_Z),
-        )
         seat = (SPRING_X, 0.0, HUB_TOP)
-        self.ks_spring = s.add_line_segments(
-            "/car/wheel/ks_spring",
-            helix_segments(coils=7, radius=0.07),
-            colors=(40, 150, 60),
-            thickness=3.0,
-            thickness_units="screen",
-            position=seat,
-            scale=(1.0, 1.0, BODY_Z - BODY_HALF_H - HUB_Z - HUB_TOP),
-        )
-        self.ka_spring = s.add_line_segments(
-            "/car/wheel/ka_spring",
-            helix_segments(coils=5, radius=0.045),
-            colors=(130, 60, 170),
-            thickness=3.0,
-            thickness_units="screen",
-            position=(EMD_X, 0.0, HUB_TOP),
-            scale=(1.0, 1.0, EMD_Z - EMD_HALF_H - HUB_Z - HUB_TOP),
-        )
+        self.tyre_spring = self._spring(
+            "/car/wheel/tyre_spring", helix_points(coils=5, radius=0.045, direction=-1.0),
+            color=(200, 90, 20), position=(0.0, -0.16, 0.0), rest_length=HUB_Z,
+        )  # fmt: skip
+        self.ks_spring = self._spring(
+            "/car/wheel/ks_spring", helix_points(coils=7, radius=0.07), color=(40, 150, 60),
+            position=seat, rest_length=BODY_Z - BODY_HALF_H - HUB_Z - HUB_TOP,
+        )  # fmt: skip
+        self.ka_spring = self._spring(
+            "/car/wheel/ka_spring", helix_points(coils=5, radius=0.045), color=(130, 60, 170),
+            position=(EMD_X, 0.0, HUB_TOP), rest_length=EMD_Z - EMD_HALF_H - HUB_Z - HUB_TOP,
+        )  # fmt: skip
         self.emd = s.add_frame("/car/emd", show_axes=False, position=(EMD_X, 0.0, EMD_Z))
         s.add_box(
             "/car/emd/mass",
@@ -300,6 +309,20 @@ class QuarterCarScene:
         self.readout = s.add_label(
             "/car/emd/readout", "i = 0 A", position=(0.09, -0.08, 0.3), font_screen_scale=0.8
         )
+
+    def _spring(
+        self,
+        name: str,
+        centre: NDArray[np.float64],
+        color: tuple[int, int, int],
+        position: tuple[float, float, float],
+        rest_length: float,
+    ) -> Any:
+        verts, faces = helix_tube(centre, wire_radius=0.006, rest_length=rest_length)
+        return self._scene.add_mesh_simple(
+            name, verts, faces, color=color, position=position,
+            scale=(1.0, 1.0, rest_length), **_NO_SHADOW,
+        )  # fmt: skip
 
     @property
     def exaggeration(self) -> float:
