@@ -130,49 +130,40 @@ _BODE_LAYOUT: dict[str, Any] = {
     },
 }
 
-_PSD_PANELS = (
-    ("road input z_g [m²/(rad/s)]", "x", "y"),
-    ("body acceleration [(m/s²)²/(rad/s)]", "x2", "y2"),
-    ("suspension travel [m²/(rad/s)]", "x3", "y3"),
-    ("tyre deflection [m²/(rad/s)]", "x4", "y4"),
+_PSD_QUANTITIES = (
+    ("road input z_g", "#555555", "x2", "y2"),
+    ("body acceleration", _H_COLORS[0], "x", "y"),
+    ("suspension travel", _H_COLORS[1], "x2", "y2"),
+    ("tyre deflection", _H_COLORS[2], "x2", "y2"),
 )
+"""Name, colour (that of H1–H3 in the Bode plot) and axes of each PSD: body acceleration on
+top, the three displacement PSDs (same unit) below. Two panels, not four: each plotly subplot
+costs the browser ~8 ms per update."""
 
 
 def _psd_layout() -> dict[str, Any]:
-    layout = _base_layout("psd", "PSDs: analytic PEMSS (solid) vs Welch of the simulation (dotted)")
-    domains_x = ([0.0, 0.46], [0.56, 1.0])
-    domains_y = ([0.58, 0.94], [0.06, 0.42])
-    annotations = []
-    for k, (label, xa, ya) in enumerate(_PSD_PANELS):
-        row, col = divmod(k, 2)
-        xkey = "xaxis" if xa == "x" else f"xaxis{xa[1:]}"
-        ykey = "yaxis" if ya == "y" else f"yaxis{ya[1:]}"
-        layout[xkey] = _log_x(ya, "frequency [Hz]" if row == 1 else None, domain=domains_x[col])
-        layout[ykey] = {
+    layout = _base_layout("psd", _PSD_TITLE)
+    domains_y = ([0.56, 0.93], [0.0, 0.42])
+    units = ("body acc. [(m/s²)²/(rad/s)]", "displacements [m²/(rad/s)]")
+    for k, (domain, unit) in enumerate(zip(domains_y, units, strict=True)):
+        suffix = "" if k == 0 else "2"
+        below = {"matches": "x"} if k == 1 else {"showticklabels": False}
+        layout[f"xaxis{suffix}"] = _log_x(
+            f"y{suffix}", "frequency [Hz]" if k == 1 else None, **below
+        )
+        layout[f"yaxis{suffix}"] = {
             "type": "log",
-            "anchor": xa,
-            "domain": domains_y[row],
+            "anchor": f"x{suffix}",
+            "domain": domain,
             "exponentformat": "power",
             "showexponent": "all",
+            "title": {"text": unit, "font": {"size": 9}},
         }
-        annotations.append(
-            {
-                "text": label,
-                "xref": "paper",
-                "yref": "paper",
-                "x": domains_x[col][0],
-                "y": domains_y[row][1] + 0.005,
-                "xanchor": "left",
-                "yanchor": "bottom",
-                "showarrow": False,
-                "font": {"size": 9},
-            }
-        )
-    layout["annotations"] = annotations
-    layout["margin"] = {**layout["margin"], "l": 50, "b": 62}
+    layout["margin"] = {**layout["margin"], "l": 62, "b": 96}
     return layout
 
 
+_PSD_TITLE = "PSDs: analytic PEMSS, Eq. 10–11 (solid) vs Welch of the simulation (dotted)"
 _PSD_LAYOUT = _psd_layout()
 
 _VOLTAGE_LAYOUT: dict[str, Any] = {
@@ -314,8 +305,9 @@ def psd_figure(
 ) -> PrebuiltFigure:
     """Road input, body acceleration, suspension travel and tyre deflection PSDs per rad/s.
 
-    Solid lines: analytic PSDs of the passive model (Eq. 10, 11) for a named road. Dots: Welch
-    PSDs of the time simulation of the selected strategy (after the settling time).
+    Solid lines: analytic PSDs of the passive model (Eq. 10, 11) for a named road, named
+    ``"analytic: …"``. Dotted: Welch PSDs of the time simulation of the selected strategy
+    (after the settling time), named ``"Welch: …"``, in the same colour.
     """
     data: list[dict[str, Any]] = []
     if freq is not None and freq.has_road_psd:
@@ -327,21 +319,29 @@ def psd_figure(
             p.psd_suspension_travel,
             p.psd_tyre_deflection,
         )
-        for k, ((_, xa, ya), y) in enumerate(zip(_PSD_PANELS, analytic, strict=True)):
+        for (name, color, xa, ya), y in zip(_PSD_QUANTITIES, analytic, strict=True):
             data.append(
                 {
                     "type": "scatter",
                     "mode": "lines",
                     "x": f,
                     "y": _f32(y),
-                    "name": "analytic, PEMSS (Eq. 10)",
-                    "legendgroup": "analytic",
-                    "showlegend": k == 1,
-                    "line": {"color": "#222222", "width": 1.4},
+                    "name": f"analytic: {name}",
+                    "legendgroup": name,
+                    "line": {"color": color, "width": 1.4},
                     "xaxis": xa,
                     "yaxis": ya,
                 }
             )
+    layout = _layout(_PSD_LAYOUT, gen)
+    for axis, panel in (("yaxis", "y"), ("yaxis2", "y2")):
+        curves = [t["y"] for t in data if t["yaxis"] == panel]
+        if curves:  # fit the analytic curves; Welch bins beyond them (no road content) clip
+            both = np.concatenate(curves)
+            both = both[np.isfinite(both) & (both > 0)]
+            if both.size:
+                lo, hi = np.log10(both.min()), np.log10(both.max())
+                layout[axis]["range"] = [float(lo) - 1.0, float(hi) + 1.0]
     if time is not None:
         run = time.run
         w = run.welch
@@ -349,10 +349,9 @@ def psd_figure(
             w.freq_hz, w.body_acc, w.suspension_travel, w.tyre_deflection
         )
         fr, road = _welch_band(time.road_welch_freq_hz, time.road_welch_psd)
-        color = STRATEGY_COLORS[run.controller]
-        label = f"Welch, {SHORT_LABELS[run.controller]} simulation"
-        for k, ((_, xa, ya), (x, y)) in enumerate(
-            zip(_PSD_PANELS, ((fr, road), (fw, body), (fw, travel), (fw, tyre)), strict=True)
+        in_legend = not data  # beside analytic lines the title explains the dotted ones
+        for (name, color, xa, ya), (x, y) in zip(
+            _PSD_QUANTITIES, ((fr, road), (fw, body), (fw, travel), (fw, tyre)), strict=True
         ):
             positive = y > 0
             data.append(
@@ -361,15 +360,17 @@ def psd_figure(
                     "mode": "lines",
                     "x": _f32(x[positive]),
                     "y": _f32(y[positive]),
-                    "name": "Welch, road input" if k == 0 else label,
-                    "legendgroup": "welch-road" if k == 0 else "welch",
-                    "showlegend": k <= 1,
-                    "line": {"color": "#8c564b" if k == 0 else color, "width": 1.2, "dash": "dot"},
+                    "name": f"Welch: {name}",
+                    "legendgroup": name,
+                    "showlegend": in_legend,
+                    "line": {"color": color, "width": 1.2, "dash": "dot"},
                     "xaxis": xa,
                     "yaxis": ya,
                 }
             )
-    layout = _layout(_PSD_LAYOUT, gen)
+        layout["title"]["text"] = _PSD_TITLE.replace(
+            "the simulation", f"the {SHORT_LABELS[run.controller]} simulation"
+        )
     if freq is not None and not freq.has_road_psd:
         layout["title"]["text"] = (
             "PSDs: Welch of the simulation (an uploaded road has no Eq. 11 PSD)"
