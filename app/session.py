@@ -10,11 +10,13 @@ The :class:`Animator` ticks at :data:`Animator.FPS` and moves a handful of scene
 ``client.atomic()`` batch; it sends nothing while paused. From the moment a control event
 arrives until the recomputed plots have been sent (plus :data:`Animator.HOLD_GRACE_S`) it is
 *held*: it sends no frames. viser's client renders continuously for 250 ms after every scene
-update, and with software WebGL each 3D frame takes ~55–80 ms of the browser's main thread
-(measured: the cost follows the page size, not the scene); holding lets that run out while the
-plots are drawn, and keeps the 3D view still during a drag so the plots follow the slider. The
-recomputed figures are flushed at once instead of waiting for viser's 1/60 s message window.
-Both threads stop on disconnect.
+update, and with software WebGL each 3D frame blocks the browser's main thread for ~40–60 ms
+(its compositor commit waits for SwiftShader); holding lets that run out while the plots are
+drawn, and keeps the 3D view still during a drag so the plots follow the slider. The
+recomputed figures are flushed at once instead of waiting for viser's 1/60 s message window,
+the time-domain ones no sooner than :data:`ClientSession.FREQUENCY_FIRST_S` after the
+frequency-domain ones, so that the browser paints those first. Both threads stop on
+disconnect.
 """
 
 from __future__ import annotations
@@ -105,6 +107,17 @@ class RecomputeWorker:
     def is_current(self, gen: int) -> bool:
         """True while no request newer than ``gen`` is waiting."""
         return gen == self._requested
+
+    def wait_newer(self, gen: int, timeout_s: float) -> bool:
+        """Wait up to ``timeout_s`` [s]; returns True if ``gen`` is still the newest request."""
+        deadline = time.monotonic() + timeout_s
+        with self._cond:
+            while gen == self._requested and not self._stopped:
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    break
+                self._cond.wait(left)
+            return gen == self._requested and not self._stopped
 
     def idle(self) -> bool:
         """True when every request has been processed."""
@@ -269,6 +282,11 @@ class ClientSession:
     paper : PaperData, optional
         The server's shared paper data (the "Paper" tab); without it the tab says so.
     """
+
+    FREQUENCY_FIRST_S = 0.08
+    """The time-domain figures are sent no sooner than this after the frequency-domain ones
+    [s]: arriving together, the browser would draw all of them in one task and paint the
+    frequency-domain plots only at its end (~30–60 ms later with software rendering)."""
 
     def __init__(self, client: Any, paper: PaperData | None = None) -> None:
         self.client = client
@@ -562,6 +580,7 @@ class ClientSession:
         t1 = time.perf_counter()
         self._land_frequency(gen, inputs, freq)
         self.client.flush()  # send now, not at the end of viser's 1/60 s message window
+        sent = time.monotonic()
         self.timings_ms["frequency"] = 1e3 * (t1 - t0)
         if not is_current():
             return
@@ -574,6 +593,9 @@ class ClientSession:
         if result is None or not is_current():
             return
         t3 = time.perf_counter()
+        gap = self.FREQUENCY_FIRST_S - (time.monotonic() - sent)
+        if gap > 0 and not self.worker.wait_newer(gen, gap):
+            return
         self._land_time(gen, inputs, result)
         self.client.flush()
         self.timings_ms["time"] = 1e3 * (t3 - t2)

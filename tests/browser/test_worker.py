@@ -69,3 +69,15 @@ def test_stop_is_prompt_when_idle() -> None:
     worker.stop()
     assert time.monotonic() - t0 < 1.0
     assert not worker._thread.is_alive()
+
+
+def test_wait_newer_ends_early_on_a_newer_request_and_times_out_otherwise() -> None:
+    worker = RecomputeWorker(lambda gen, is_current: None, name="test-wait")
+    gen = worker.request()
+    t0 = time.monotonic()
+    assert worker.wait_newer(gen, 0.05) is True  # nothing newer: waits the whole time
+    assert time.monotonic() - t0 >= 0.045
+    threading.Timer(0.02, worker.request).start()
+    t0 = time.monotonic()
+    assert worker.wait_newer(gen, 5.0) is False
+    assert time.monotonic() - t0 < 1.0, "a newer request must end the wait at once"
