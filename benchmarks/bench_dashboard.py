@@ -6,7 +6,7 @@ Starts ``emd-lab serve`` on a free port and measures, in the page:
 
 * **slider → plot latency**: from a click on a slider's track (a capture-phase
   ``pointerdown`` listener, ``performance.now()``) to the end of ``Plotly.react`` drawing the
-  first figure of the new generation: Bode / PSD (frequency domain) and E(t) (time domain).
+  figures of the new generation: both Bode and PSD (frequency domain), E(t) (time domain).
   Sliders R, L_i and speed (R re-simulates one strategy, L_i and speed all three). A click,
   not an arrow key: viser's camera also reacts to arrow keys pressed on a slider thumb;
 * **drag**: a 2 s mouse drag across the R slider; time from ``mouseup`` to the final state
@@ -81,6 +81,9 @@ _INSTRUMENT_JS = """
 """
 
 
+FREQ = ("bode", "psd")
+
+
 def _median(values: list[float]) -> float:
     return statistics.median(values) if values else float("nan")
 
@@ -111,10 +114,12 @@ def measure_latencies(tab: DashboardPage, label: str, trials: int) -> dict[str, 
         presses = page.evaluate("(t0) => window.__bench.keys.filter(t => t >= t0)", t_before)
         press = presses[0] if presses else t_before
         draws = [d for d in _draws_after(page, press) if (d["gen"] or 0) > gen0]
-        freq = [d["t"] for d in draws if d["kind"] in ("bode", "psd")]
+        # every frequency-domain plot the event changed (speed leaves the Bode plot alone)
+        firsts = [min((d["t"] for d in draws if d["kind"] == k), default=None) for k in FREQ]
+        drawn = [t for t in firsts if t is not None]
         volt = [d["t"] for d in draws if d["kind"] == "voltage"]
-        if freq:
-            out["frequency"].append(min(freq) - press)
+        if drawn:
+            out["frequency"].append(max(drawn) - press)
         if volt:
             out["time"].append(min(volt) - press)
     return out
