@@ -17,14 +17,13 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy import signal
 
 from model.controllers import CONTROLLER_NAMES, controller_from_name
 from model.params import SuspensionParams
 from model.road import ROAD_NAMES, RoadSpectrum, road_spectrum
 from model.road_profile import RoadProfile, RoadProfileError, iso_profile_for_run
 from model.sim_metrics import SimulationMetrics, WelchPsds, simulation_metrics, welch_psds
-from model.simulation import SimulationResult, road_input, simulate
+from model.simulation import SimulationResult, simulate
 from model.spectral import FrequencyPanel, frequency_panel
 
 __all__ = [
@@ -237,8 +236,6 @@ class TimeOutputs:
     duration_s : float
     speed_m_s : float
     road_label : str
-    road_welch_freq_hz, road_welch_psd : ndarray
-        Welch PSD of the road input z_g(t) [m²/Hz] after the settling time.
     """
 
     runs: dict[str, ControllerRun]
@@ -246,8 +243,6 @@ class TimeOutputs:
     duration_s: float
     speed_m_s: float
     road_label: str
-    road_welch_freq_hz: NDArray[np.float64]
-    road_welch_psd: NDArray[np.float64]
 
     @property
     def run(self) -> ControllerRun:
@@ -293,11 +288,11 @@ class TimeCache:
         with self._lock:
             self._put(self._runs, key, run, self._max_runs)
 
-    def profile(self, key: Hashable) -> tuple[RoadProfile, NDArray, NDArray] | None:
+    def profile(self, key: Hashable) -> RoadProfile | None:
         with self._lock:
             return self._get(self._profiles, key)
 
-    def put_profile(self, key: Hashable, value: tuple[RoadProfile, NDArray, NDArray]) -> None:
+    def put_profile(self, key: Hashable, value: RoadProfile) -> None:
         with self._lock:
             self._put(self._profiles, key, value, self._max_profiles)
 
@@ -327,16 +322,6 @@ def run_duration_s(inputs: Inputs) -> float:
             "(a longer file or a lower speed)"
         )
     return min(DURATION_S, float(np.floor(available * 1000.0) / 1000.0))
-
-
-def _road_welch(
-    profile: RoadProfile, speed_m_s: float, duration_s: float
-) -> tuple[NDArray, NDArray]:
-    """Welch PSD of the road input z_g(t) after the settling time [m²/Hz], sampled at 1 kHz."""
-    fs = 1000.0
-    t = np.arange(round(SETTLE_S * fs), round(duration_s * fs) + 1) / fs
-    zg = road_input(profile, speed_m_s)(t)
-    return signal.welch(zg, fs=fs, nperseg=min(zg.size, int(4.0 * fs)))
 
 
 def compute_time(
@@ -369,10 +354,9 @@ def compute_time(
             spectrum = inputs.spectrum
             assert spectrum is not None
             profile = iso_profile_for_run(spectrum, inputs.params.speed, duration, inputs.seed)
-        road_f, road_psd = _road_welch(profile, inputs.params.speed, duration)
-        cache.put_profile(road_key, (profile, road_f, road_psd))
+        cache.put_profile(road_key, profile)
     else:
-        profile, road_f, road_psd = cached_profile
+        profile = cached_profile
     runs: dict[str, ControllerRun] = {}
     # The selected strategy first: it drives the animation and the Welch plot.
     order = (inputs.controller, *(n for n in CONTROLLER_NAMES if n != inputs.controller))
@@ -392,6 +376,4 @@ def compute_time(
         duration_s=duration,
         speed_m_s=inputs.params.speed,
         road_label=profile.name,
-        road_welch_freq_hz=road_f,
-        road_welch_psd=road_psd,
     )

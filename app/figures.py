@@ -345,13 +345,12 @@ def psd_figure(
     if time is not None:
         run = time.run
         w = run.welch
-        fw, body, travel, tyre = _welch_band(
-            w.freq_hz, w.body_acc, w.suspension_travel, w.tyre_deflection
+        fw, road, body, travel, tyre = _welch_band(
+            w.freq_hz, w.road_input, w.body_acc, w.suspension_travel, w.tyre_deflection
         )
-        fr, road = _welch_band(time.road_welch_freq_hz, time.road_welch_psd)
         in_legend = not data  # beside analytic lines the title explains the dotted ones
         for (name, color, xa, ya), (x, y) in zip(
-            _PSD_QUANTITIES, ((fr, road), (fw, body), (fw, travel), (fw, tyre)), strict=True
+            _PSD_QUANTITIES, ((fw, road), (fw, body), (fw, travel), (fw, tyre)), strict=True
         ):
             positive = y > 0
             data.append(

@@ -62,6 +62,8 @@ class WelchPsds:
         Coil current [A²/Hz] (Fig. 18).
     suspension_travel, tyre_deflection : ndarray
         [m²/Hz].
+    road_input : ndarray
+        Road input z_g(t) met by the tyre [m²/Hz] (compare Eq. 11 with G(f) = 2π G(ω)).
     """
 
     freq_hz: NDArray[np.float64]
@@ -69,6 +71,7 @@ class WelchPsds:
     current: NDArray[np.float64]
     suspension_travel: NDArray[np.float64]
     tyre_deflection: NDArray[np.float64]
+    road_input: NDArray[np.float64]
 
 
 def settle_index(result: SimulationResult, settle_s: float) -> int:
@@ -129,6 +132,7 @@ def welch_psds(
             result.current_a[k:],
             result.suspension_travel_m[k:],
             result.tyre_deflection_m[k:],
+            result.zg_m[k:],
         ]
     )
     if q > 1:
@@ -142,4 +146,5 @@ def welch_psds(
         current=pxx[1],
         suspension_travel=pxx[2],
         tyre_deflection=pxx[3],
+        road_input=pxx[4],
     )

@@ -64,3 +64,17 @@ def test_spring_tube_is_round_at_rest_and_closed_around_its_centre_line(directio
     axis = np.repeat(centre * [1.0, 1.0, rest], sides, axis=0)
     np.testing.assert_allclose(np.linalg.norm(shown - axis, axis=1), wire, rtol=1e-4)
     assert np.sign(centre[-1, 2]) == direction and abs(centre[-1, 2]) == 1.0
+
+
+def test_welch_road_input_follows_the_analytic_road_psd(outputs) -> None:
+    """The simulated road input's Welch PSD (per rad/s, as plotted) agrees with Eq. 11."""
+    freq, time = outputs
+    spec = psd_figure(freq, time).spec
+    by_name = {t["name"]: t for t in spec["data"]}
+    fw = _decode(by_name["Welch: road input z_g"]["x"]).astype(float)
+    gw = _decode(by_name["Welch: road input z_g"]["y"]).astype(float)
+    fa = freq.panel.freq_hz
+    ga = np.interp(np.log(fw), np.log(fa), np.log(freq.panel.road_psd))
+    band = (fw > 0.5) & (fw < 20.0)
+    ratio = np.median(gw[band] / np.exp(ga[band]))
+    assert 0.7 < ratio < 1.4, f"Welch / Eq. 11 = {ratio:.3f}"

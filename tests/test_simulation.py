@@ -313,6 +313,7 @@ def test_welch_psds_shapes_and_parseval(long_passive_run) -> None:
         "current": res.current_a,
         "suspension_travel": res.suspension_travel_m,
         "tyre_deflection": res.tyre_deflection_m,
+        "road_input": res.zg_m,
     }
     for name, x in series.items():
         pxx = getattr(psd, name)
