@@ -349,15 +349,15 @@ def psd_figure(
             w.freq_hz, w.road_input, w.body_acc, w.suspension_travel, w.tyre_deflection
         )
         in_legend = not data  # beside analytic lines the title explains the dotted ones
-        for (name, color, xa, ya), (x, y) in zip(
-            _PSD_QUANTITIES, ((fw, road), (fw, body), (fw, travel), (fw, tyre)), strict=True
+        for (name, color, xa, ya), y in zip(
+            _PSD_QUANTITIES, (road, body, travel, tyre), strict=True
         ):
             positive = y > 0
             data.append(
                 {
                     "type": "scatter",
                     "mode": "lines",
-                    "x": _f32(x[positive]),
+                    "x": _f32(fw[positive]),
                     "y": _f32(y[positive]),
                     "name": f"Welch: {name}",
                     "legendgroup": name,

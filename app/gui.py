@@ -68,10 +68,14 @@ class ControlSpec:
     step: float
     hint: str
 
+    def shown(self, params: SuspensionParams) -> float:
+        """This control's value for ``params`` (display units)."""
+        return round(getattr(params, self.name) / self.to_si, 10)
+
     @property
     def default(self) -> float:
         """The paper's value in display units."""
-        return round(getattr(_PAPER, self.name) / self.to_si, 10)
+        return self.shown(_PAPER)
 
     def check(self, value: float) -> float:
         """Return ``value`` in SI units.
@@ -425,15 +429,18 @@ def read_inputs(gui: DashboardGui, profile: RoadProfile | None) -> Inputs:
 
 def reset_to_paper(gui: DashboardGui) -> None:
     """Set every parameter control back to the paper's values (Table 1, Section 3)."""
-    lo, hi = r_c_bounds(_PAPER.R_min, _PAPER.R_max)
+    _set_parameters(gui, _PAPER)
+
+
+def _set_parameters(gui: DashboardGui, params: SuspensionParams) -> None:
+    controls = gui.numeric_controls()
+    for name in ("R_min", "R_max"):  # first: setting them moves the R_c slider's range
+        controls[name].value = _spec(name).shown(params)
+    lo, hi = r_c_bounds(params.R_min, params.R_max)
     r_c = gui.sliders["R_c"]
     r_c.min, r_c.max = lo, hi
-    for name, handle in gui.numeric_controls().items():
-        handle.value = _spec(name).default
-
-
-def _display(spec: ControlSpec, si_value: float) -> float:
-    return round(si_value / spec.to_si, 10)
+    for name, handle in controls.items():
+        handle.value = _spec(name).shown(params)
 
 
 def check_control_ranges(params: SuspensionParams) -> None:
@@ -446,7 +453,7 @@ def check_control_ranges(params: SuspensionParams) -> None:
     """
     for name in (*(s.name for s in SLIDERS), *(s.name for s in ADVANCED)):
         spec = _spec(name)
-        value = _display(spec, getattr(params, name))
+        value = spec.shown(params)
         if name == "R_c":
             lo, hi = r_c_bounds(params.R_min, params.R_max)
             if not lo - 1e-9 <= value <= hi + 1e-9:
@@ -484,14 +491,7 @@ def apply_controls(
     strategy_label = next((lab for lab, key in STRATEGY_OPTIONS.items() if key == controller), None)
     if road_label is None or strategy_label is None:
         raise InputError(f"unknown road {road!r} or strategy {controller!r}")
-    controls = gui.numeric_controls()
-    for name in ("R_min", "R_max"):  # first: setting them moves the R_c slider's range
-        controls[name].value = _display(_spec(name), getattr(params, name))
-    lo, hi = r_c_bounds(params.R_min, params.R_max)
-    r_c = gui.sliders["R_c"]
-    r_c.min, r_c.max = lo, hi
-    for name, handle in controls.items():
-        handle.value = _display(_spec(name), getattr(params, name))
+    _set_parameters(gui, params)
     gui.strategy.value = strategy_label
     gui.road.value = road_label
     gui.seed.value = int(seed)

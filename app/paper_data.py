@@ -173,7 +173,7 @@ def paper_placeholder(message: str) -> PrebuiltFigure:
 def compute_paper_results(quick: bool = True) -> PaperResults:
     """Run the paper's experiments and build the figures and the claims table (~3 s quick)."""
     from app.paper_figures import paper_figures
-    from app.reproduce import VERDICT_RULE, claims_table_markdown, conditions_text
+    from app.reproduce import claims_markdown, conditions_text
     from model.claims import evaluate_claims
     from model.paper import frequency_sweeps, plan, time_comparison
 
@@ -184,18 +184,12 @@ def compute_paper_results(quick: bool = True) -> PaperResults:
     figures = {spec.key: _paper_figure(spec) for spec in paper_figures(sweeps, runs, psds, voltage)}
     claims = tuple(evaluate_claims(sweeps["R"], sweeps["Li"], runs))
     elapsed = time.perf_counter() - t0
-    n_sims = exp.n_time_runs
-    markdown = "\n".join(
-        [
-            "#### Claims of the paper, checked against the model",
-            "",
-            f"{conditions_text(exp, quick)} Computed by this server at start "
-            f"({n_sims} simulations and the frequency sweeps, {elapsed:.1f} s).",
-            "",
-            VERDICT_RULE,
-            "",
-            claims_table_markdown(claims),
-        ]
+    markdown = claims_markdown(
+        claims,
+        conditions_text(exp, quick),
+        source=f"Computed by this server at start ({exp.n_time_runs} simulations and the "
+        f"frequency sweeps, {elapsed:.1f} s).",
+        heading="####",
     )
     return PaperResults(figures, claims, markdown, elapsed)
 

@@ -20,7 +20,6 @@ __all__ = [
     "reproduce",
     "write_table",
     "read_table",
-    "claims_table_markdown",
     "claims_markdown",
     "conditions_text",
 ]
@@ -80,13 +79,13 @@ def read_table(path: str) -> Table:
     return out
 
 
-VERDICT_RULE = (
+_VERDICT_RULE = (
     "Verdict: *holds* when every comparison agrees with the claim, *partly* when at least "
     "half do, *does not hold* otherwise."
 )
 
 
-def claims_table_markdown(claims: Sequence[Claim]) -> str:
+def _claims_table(claims: Sequence[Claim]) -> str:
     """The claims as a markdown table: claim, statement, verdict, share, numbers, conditions."""
     lines = [
         "| claim | statement | verdict | share agreeing | numbers | conditions |",
@@ -98,16 +97,25 @@ def claims_table_markdown(claims: Sequence[Claim]) -> str:
     return "\n".join(lines)
 
 
-def claims_markdown(claims: Sequence[Claim], conditions: str) -> str:
-    """The claims report: one table row per claim with verdict, share and numbers."""
+def claims_markdown(
+    claims: Sequence[Claim],
+    conditions: str,
+    source: str = "Computed by `emd-lab reproduce` from the CSV files beside this report.",
+    heading: str = "#",
+) -> str:
+    """The claims report: one table row per claim with verdict, share and numbers.
+
+    ``source`` says where the data came from; ``heading`` is the title's markdown level
+    (``"####"`` in the dashboard's Paper tab).
+    """
     lines = [
-        "# Claims of the paper, checked against the model",
+        f"{heading} Claims of the paper, checked against the model",
         "",
         conditions,
         "",
-        f"{VERDICT_RULE} Computed by `emd-lab reproduce` from the CSV files beside this report.",
+        f"{_VERDICT_RULE} {source}",
         "",
-        claims_table_markdown(claims),
+        _claims_table(claims),
     ]
     return "\n".join(lines) + "\n"
 

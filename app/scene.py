@@ -35,8 +35,9 @@ EMD_HALF_H = 0.05
 EMD_X = 0.20  # EMD column (+x), suspension spring at −x
 SPRING_X = -0.20
 ROAD_HALF_WIDTH = 0.45
-# Shadows cost a shadow-map pass per frame: far too slow in software WebGL (SwiftShader).
-_NO_SHADOW = {"cast_shadow": False, "receive_shadow": False, "material": "toon5"}
+# Cheap in software WebGL (SwiftShader): shadows would cost a shadow-map pass per frame, and
+# the toon material is lighter per pixel than the default physically based one.
+_CHEAP_SURFACE = {"cast_shadow": False, "receive_shadow": False, "material": "toon5"}
 LEAD_M = 15.0  # flat road before and after the profile [m]
 
 
@@ -229,7 +230,7 @@ class QuarterCarScene:
             opacity=0.45,
             wxyz=q_wheel,
             radial_segments=40,
-            **_NO_SHADOW,
+            **_CHEAP_SURFACE,
         )
         s.add_cylinder(
             "/car/wheel/rim",
@@ -237,14 +238,14 @@ class QuarterCarScene:
             height=0.21,
             color=(170, 170, 180),
             wxyz=q_wheel,
-            **_NO_SHADOW,
+            **_CHEAP_SURFACE,
         )
         s.add_box(
             "/car/wheel/hub_mass",
             color=(230, 120, 30),
             dimensions=(0.62, 0.16, 0.10),
             position=(0.0, 0.0, HUB_TOP - 0.05),
-            **_NO_SHADOW,
+            **_CHEAP_SURFACE,
         )
         seat = (SPRING_X, 0.0, HUB_TOP)
         self.tyre_spring = self._spring(
@@ -264,7 +265,7 @@ class QuarterCarScene:
             "/car/emd/mass",
             color=(120, 80, 160),
             dimensions=(0.14, 0.14, 2 * EMD_HALF_H),
-            **_NO_SHADOW,
+            **_CHEAP_SURFACE,
         )
         self.housing = s.add_cylinder(
             "/car/emd/housing",
@@ -272,7 +273,7 @@ class QuarterCarScene:
             height=0.24,
             color=current_color(0.0, 1.0),
             position=(0.0, 0.0, EMD_HALF_H + 0.12),
-            **_NO_SHADOW,
+            **_CHEAP_SURFACE,
         )
         self.lamp = s.add_icosphere(
             "/car/emd/lamp",
@@ -280,14 +281,14 @@ class QuarterCarScene:
             color=(255, 190, 0),
             position=(0.0, -0.09, EMD_HALF_H + 0.12),
             scale=0.2,
-            **_NO_SHADOW,
+            **_CHEAP_SURFACE,
         )
         self.body = s.add_frame("/car/body", show_axes=False, position=(0.0, 0.0, BODY_Z))
         s.add_box(
             "/car/body/shell",
             color=(70, 120, 180),
             dimensions=(1.0, 0.6, 2 * BODY_HALF_H),
-            **_NO_SHADOW,
+            **_CHEAP_SURFACE,
         )
         s.add_cylinder(
             "/car/body/rod",
@@ -295,7 +296,7 @@ class QuarterCarScene:
             height=0.34,
             color=(200, 200, 210),
             position=(EMD_X, 0.0, -BODY_HALF_H - 0.17),
-            **_NO_SHADOW,
+            **_CHEAP_SURFACE,
         )
         for name, text, pos in (
             ("/car/body/label", "sprung mass m_s", (-0.5, -0.32, BODY_HALF_H)),
@@ -321,7 +322,7 @@ class QuarterCarScene:
         verts, faces = helix_tube(centre, wire_radius=0.006, rest_length=rest_length)
         return self._scene.add_mesh_simple(
             name, verts, faces, color=color, position=position,
-            scale=(1.0, 1.0, rest_length), **_NO_SHADOW,
+            scale=(1.0, 1.0, rest_length), **_CHEAP_SURFACE,
         )  # fmt: skip
 
     @property
@@ -349,7 +350,7 @@ class QuarterCarScene:
                     color=color,
                     side="double",
                     scale=(1.0, 1.0, k),
-                    **_NO_SHADOW,
+                    **_CHEAP_SURFACE,
                 )
                 for name, (verts, faces), color in (
                     ("surface", surface, (120, 120, 125)),

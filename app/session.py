@@ -21,12 +21,13 @@ disconnect.
 
 from __future__ import annotations
 
+import contextlib
 import io
 import logging
 import math
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any
 
 from app.cli_sim import write_time_series
@@ -50,7 +51,6 @@ from app.gui import (
     InputError,
     apply_controls,
     build_gui,
-    check_control_ranges,
     r_c_bounds,
     read_inputs,
     reset_to_paper,
@@ -335,7 +335,7 @@ class ClientSession:
         g.advanced["R_min"].on_update(self._on_r_range)
         g.advanced["R_max"].on_update(self._on_r_range)
         g.upload.on_upload(self._on_upload)
-        g.reset.on_click(lambda _e: reset_to_paper(self.gui))
+        g.reset.on_click(self._on_reset)
         g.download.on_click(self._on_download)
         g.series_download.on_click(self._on_series_download)
         g.scenario_upload.on_upload(self._on_scenario_upload)
@@ -424,6 +424,10 @@ class ClientSession:
             "emd-lab-scenario.json", scenario_to_json(scenario).encode(), save_immediately=True
         )
 
+    def _on_reset(self, _event: Any) -> None:
+        with self._setting_controls():
+            reset_to_paper(self.gui)
+
     def _on_series_download(self, _event: Any) -> None:
         """Send the animated strategy's time series (the run on screen) as CSV."""
         with self._view_lock:
@@ -452,12 +456,17 @@ class ClientSession:
         InputError
             If a value does not fit its control; nothing is changed then.
         """
-        check_control_ranges(params)
-        self._applying.active = True
-        try:
+        with self._setting_controls():
+            apply_controls(self.gui, params, controller, road, seed)  # checks before it sets
             if profile is not None:
                 self._profile = profile
-            apply_controls(self.gui, params, controller, road, seed)
+
+    @contextlib.contextmanager
+    def _setting_controls(self) -> Iterator[None]:
+        """Set several controls in this block; one recompute follows instead of one each."""
+        self._applying.active = True
+        try:
+            yield
         finally:
             self._applying.active = False
         self.request_recompute()
