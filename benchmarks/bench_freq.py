@@ -19,10 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import statistics
 import sys
-import time
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +29,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import control
 from scipy import integrate, optimize
 
+from benchmarks._timing import median_time
 from model.params import SuspensionParams
 from model.road import RoadSpectrum, road_spectrum
 from model.spectral import RI_BAND_HZ, frequency_panel, sweep
@@ -43,18 +41,6 @@ TARGET_SWEEP_S = 50e-3
 PANEL_GRID_HZ = np.logspace(-1.0, 2.0, 1000)
 SWEEP_R = np.linspace(0.5, 30.0, 20)
 SWEEP_SPEEDS = np.array([10.0, 20.0, 30.0, 40.0])
-
-
-def median_time(fn: Callable[[], object], repeats: int, warmup: int) -> float:
-    """Median wall time [s] of ``fn()`` over ``repeats`` calls after ``warmup`` calls."""
-    for _ in range(warmup):
-        fn()
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 # --------------------------------------------------------------------------- naive route

@@ -23,11 +23,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import statistics
 import subprocess
 import sys
 import time
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -35,6 +33,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from benchmarks._timing import median_time  # noqa: E402
 from model.controllers import CONTROLLER_NAMES, controller_from_name  # noqa: E402
 from model.params import SuspensionParams  # noqa: E402
 from model.road import road_spectrum  # noqa: E402
@@ -66,18 +65,6 @@ simulate(p, controller_from_name("hybrid", p), prof, 10.0)
 t3 = time.perf_counter()
 print(t1 - t0, t2 - t1, t3 - t2)
 """
-
-
-def median_time(fn: Callable[[], object], repeats: int, warmup: int) -> float:
-    """Median wall time [s] of ``fn()`` over ``repeats`` calls after ``warmup`` calls."""
-    for _ in range(warmup):
-        fn()
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def paper_sweep(params: SuspensionParams, duration_s: float) -> list[float]:
