@@ -16,6 +16,8 @@ from model.params import SuspensionParams
 __all__ = [
     "CONTROLLER_NAMES",
     "CONTROLLER_LABELS",
+    "CONTROLLER_SHORT_LABELS",
+    "IGNORED_PARAMS",
     "Controller",
     "PASSIVE",
     "HYBRID",
@@ -28,12 +30,25 @@ __all__ = [
 ]
 
 PASSIVE, HYBRID, SKYHOOK = 0, 1, 2
-CONTROLLER_NAMES: tuple[str, ...] = ("passive", "hybrid", "skyhook")
-CONTROLLER_LABELS: dict[str, str] = {
-    "passive": "PEMSS (fixed R)",
-    "hybrid": "SAEMSS-A on-off hybrid",
-    "skyhook": "SAEMSS-B continuous skyhook",
+
+_LABELS: tuple[tuple[str, str, str], ...] = (
+    # name, label, short label (legends and tables)
+    ("passive", "PEMSS (fixed R)", "PEMSS"),
+    ("hybrid", "SAEMSS-A on-off hybrid", "SAEMSS-A"),
+    ("skyhook", "SAEMSS-B continuous skyhook", "SAEMSS-B"),
+)
+CONTROLLER_NAMES: tuple[str, ...] = tuple(name for name, _, _ in _LABELS)
+CONTROLLER_LABELS: dict[str, str] = {name: label for name, label, _ in _LABELS}
+"""Controller name → the paper's name of the strategy."""
+CONTROLLER_SHORT_LABELS: dict[str, str] = {name: short for name, _, short in _LABELS}
+"""Controller name → short name (legends, table headers, file names)."""
+
+IGNORED_PARAMS: dict[str, frozenset[str]] = {
+    "passive": frozenset({"alpha", "R_c", "R_min", "R_max"}),
+    "hybrid": frozenset({"R", "R_c"}),
+    "skyhook": frozenset({"R", "alpha"}),
 }
+"""Parameters each resistance law does not use: runs that differ only there are equal."""
 
 
 @njit(cache=True)

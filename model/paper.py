@@ -11,12 +11,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from model.controllers import Controller, controller_from_name
 from model.params import SuspensionParams
 from model.road import road_spectrum
-from model.road_profile import iso_profile_for_run
-from model.sim_metrics import simulation_metrics, welch_psds
-from model.simulation import simulate
+from model.scenario import Scenario
+from model.sim_metrics import welch_psds
 from model.spectral import sweep
 
 __all__ = [
@@ -26,7 +24,7 @@ __all__ = [
     "frequency_sweeps",
     "time_comparison",
     "CONFIGS",
-    "config_controller",
+    "config_scenario",
 ]
 
 Table = dict[str, np.ndarray]
@@ -93,15 +91,25 @@ def plan(quick: bool = False) -> ExperimentPlan:
     )
 
 
-def config_controller(config: str, params: SuspensionParams) -> tuple[Controller, float]:
-    """Controller of a configuration name of :data:`CONFIGS`, and its α (NaN if none)."""
+def config_scenario(config: str, base: Scenario) -> tuple[Scenario, float]:
+    """The run of configuration ``config`` of :data:`CONFIGS` on ``base``'s road, and its α.
+
+    PEMSS is the passive law at R = 5.5 Ω, ``A alpha=…`` the on-off hybrid law with that α,
+    B the continuous skyhook law; α is NaN where the law has none.
+
+    Raises
+    ------
+    ValueError
+        For a name not in :data:`CONFIGS`.
+    """
+    p = base.params
     if config == "PEMSS":
-        return controller_from_name("passive", params.replace(R=5.5)), float("nan")
+        return base.replace(controller="passive", params=p.replace(R=5.5)), float("nan")
     if config == "B":
-        return controller_from_name("skyhook", params), float("nan")
-    if config.startswith("A alpha="):
+        return base.replace(controller="skyhook"), float("nan")
+    if config in CONFIGS and config.startswith("A alpha="):
         alpha = float(config.split("=", 1)[1])
-        return controller_from_name("hybrid", params.replace(alpha=alpha)), alpha
+        return base.replace(controller="hybrid", params=p.replace(alpha=alpha)), alpha
     raise ValueError(f"unknown configuration {config!r}; allowed: {', '.join(CONFIGS)}")
 
 
@@ -189,15 +197,19 @@ def time_comparison(
     psd_rows: dict[str, list] = {"config": [], "freq_hz": [], "body_acc_psd": [], "current_psd": []}
     volt_rows: dict[str, list] = {"config": [], "time_s": [], "capacitor_v": []}
     for road in exp.roads:
-        spectrum = road_spectrum(road)
         for speed in exp.time_speeds_m_s:
-            pv = p.replace(speed=speed)
             for seed in exp.seeds:
-                profile = iso_profile_for_run(spectrum, speed, exp.duration_s, seed)
+                base = Scenario(
+                    params=p.replace(speed=speed),
+                    road=road,
+                    seed=seed,
+                    duration_s=exp.duration_s,
+                    settle_s=exp.settle_s,
+                )
                 for config in CONFIGS:
-                    controller, alpha = config_controller(config, pv)
-                    result = simulate(pv, controller, profile, exp.duration_s)
-                    m = simulation_metrics(result, exp.settle_s)
+                    scenario, alpha = config_scenario(config, base)
+                    result = scenario.simulate()
+                    m = scenario.metrics(result)
                     k0 = int(np.searchsorted(result.time_s, exp.settle_s))
                     values = (
                         road,

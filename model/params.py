@@ -53,8 +53,10 @@ PARAM_DESCRIPTIONS: dict[str, str] = {
     "speed": "vehicle speed",
 }
 
-_STRICTLY_POSITIVE = ("ms", "mu", "ks", "kt", "phi", "Ie", "R", "Li", "m_emd", "ka", "c_cap")
-_STRICTLY_POSITIVE += ("R_min", "R_max", "speed")
+_STRICTLY_POSITIVE: tuple[str, ...] = (
+    *("ms", "mu", "ks", "kt", "phi", "Ie", "R", "Li", "m_emd", "ka", "c_cap"),
+    *("R_min", "R_max", "speed"),
+)
 
 
 @dataclass(frozen=True)
@@ -128,9 +130,14 @@ class SuspensionParams:
                 raise ValueError(
                     f"{field.name} must be a number, got {value!r} ({type(value).__name__})"
                 )
-            if not math.isfinite(value):
-                raise ValueError(f"{field.name} must be finite, got {value}")
-            object.__setattr__(self, field.name, float(value))
+            try:
+                number = float(value)
+            except OverflowError:
+                number = math.inf
+            if not math.isfinite(number):
+                shown = f"{value:.6g}" if isinstance(value, float) else "an over-long integer"
+                raise ValueError(f"{field.name} must be finite, got {shown}")
+            object.__setattr__(self, field.name, number)
         for name in _STRICTLY_POSITIVE:
             value = getattr(self, name)
             if value <= 0.0:

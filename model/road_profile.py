@@ -10,10 +10,13 @@ The paper's measured Tehran road (its Fig. 12) is not published; these are the s
 
 from __future__ import annotations
 
+import hashlib
 import io
 import math
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -30,6 +33,11 @@ __all__ = [
     "SYNTHESIS_BAND_CYCLES_M",
     "MAX_CSV_BYTES",
     "MAX_CSV_ROWS",
+    "MAX_ABS_ELEVATION_M",
+    "MAX_ABS_POSITION",
+    "MAX_SLOPE",
+    "MAX_VERTICAL_SPEED_M_S",
+    "check_plausible",
 ]
 
 SYNTHESIS_BAND_CYCLES_M = (0.011, 2.83)
@@ -38,6 +46,17 @@ SYNTHESIS_BAND_CYCLES_M = (0.011, 2.83)
 MAX_CSV_BYTES = 20 * 1024 * 1024
 MAX_CSV_ROWS = 1_000_000
 _MIN_CSV_ROWS = 2
+
+MAX_ABS_ELEVATION_M = 1e4
+"""Largest |elevation| of an imported profile [m]: absolute altitude is allowed (a measured
+profile may carry it), 10 km is beyond any road."""
+MAX_ABS_POSITION = 1e7
+"""Largest |distance| [m] or |time| [s] of an imported sample (10 000 km, 116 days)."""
+MAX_SLOPE = 1.0
+"""Steepest |Δz/Δx| between neighbouring samples of a distance profile (1:1, 45°)."""
+MAX_VERTICAL_SPEED_M_S = 50.0
+"""Fastest |Δz/Δt| between neighbouring samples of a time profile [m/s]: a 1:1 slope passed at
+180 km/h."""
 
 
 class RoadProfileError(ValueError):
@@ -80,6 +99,14 @@ class RoadProfile:
         z.setflags(write=False)
         object.__setattr__(self, "x", x)
         object.__setattr__(self, "elevation_m", z)
+
+    @cached_property
+    def digest(self) -> str:
+        """Content key of the profile (axis and every sample): equal profiles, equal digests."""
+        h = hashlib.blake2b(self.axis.encode(), digest_size=16)
+        h.update(self.x.tobytes())
+        h.update(self.elevation_m.tobytes())
+        return h.hexdigest()
 
     def max_duration_s(self, speed_m_s: float) -> float:
         """Longest time the profile covers at ``speed_m_s`` [m/s], starting at its first sample."""
@@ -150,7 +177,7 @@ def synthesize_iso_profile(
     phase = np.random.default_rng(int(seed)).uniform(0.0, 2.0 * np.pi, n.size)
     spectrum = amplitude * np.exp(1j * phase) * (n_fft / 2.0)
     z = np.fft.irfft(spectrum, n_fft)[:n_samples]
-    x = np.arange(n_samples) * dx_m
+    x: NDArray[np.float64] = np.arange(n_samples, dtype=np.float64) * dx_m
     label = f"ISO 8608 {road.name}" if len(road.name) == 1 else road.name
     return RoadProfile(axis="distance", x=x, elevation_m=z, name=f"{label}, seed {seed}")
 
@@ -165,6 +192,55 @@ def _power_law_integral(
     else:
         power = road.csp * (lo ** (1.0 - big_n) - hi ** (1.0 - big_n)) / (big_n - 1.0)
     return np.maximum(power, 0.0)
+
+
+def check_plausible(
+    axis: Literal["distance", "time"],
+    x: NDArray[np.float64],
+    elevation_m: NDArray[np.float64],
+    where: Callable[[int], str],
+) -> None:
+    """Reject values no real road has: the bounds above (sizes that would overflow the model).
+
+    Parameters
+    ----------
+    axis : {"distance", "time"}
+    x, elevation_m : ndarray
+        Samples, finite, ``x`` strictly increasing.
+    where : callable
+        ``where(k)`` names sample ``k`` in the message (e.g. ``"line 5"``).
+
+    Raises
+    ------
+    RoadProfileError
+        Naming the first offending sample and the allowed bound.
+    """
+    bad = np.flatnonzero(np.abs(x) > MAX_ABS_POSITION)
+    if bad.size:
+        unit = "m" if axis == "distance" else "s"
+        raise RoadProfileError(
+            f"{where(int(bad[0]))}: {axis} {x[bad[0]]:g} {unit} is implausible: allowed "
+            f"|{axis}| ≤ {MAX_ABS_POSITION:g} {unit}"
+        )
+    bad = np.flatnonzero(np.abs(elevation_m) > MAX_ABS_ELEVATION_M)
+    if bad.size:
+        raise RoadProfileError(
+            f"{where(int(bad[0]))}: elevation {elevation_m[bad[0]]:g} m is implausible: "
+            f"allowed |elevation| ≤ {MAX_ABS_ELEVATION_M:g} m"
+        )
+    limit = MAX_SLOPE if axis == "distance" else MAX_VERTICAL_SPEED_M_S
+    rate = np.abs(np.diff(elevation_m)) / np.diff(x)
+    bad = np.flatnonzero(rate > limit)
+    if bad.size:
+        k = int(bad[0])
+        what = (
+            f"a slope of {rate[k]:.3g}, steeper than 1:1"
+            if axis == "distance"
+            else f"a vertical road speed of {rate[k]:.3g} m/s, over {limit:g} m/s"
+        )
+        raise RoadProfileError(
+            f"{where(k + 1)}: {what} from the sample before is implausible for a road"
+        )
 
 
 def load_profile_csv(
@@ -236,6 +312,7 @@ def load_profile_csv(
         bad = int(np.argmax(steps <= 0)) + 3
         raise RoadProfileError(f"{label}, line {bad}: {header[0]} must be strictly increasing")
     axis: Literal["distance", "time"] = "distance" if header[0] == "distance_m" else "time"
+    check_plausible(axis, values[:, 0], values[:, 1], lambda k: f"{label}, line {k + 2}")
     return RoadProfile(axis=axis, x=values[:, 0], elevation_m=values[:, 1], name=label)
 
 

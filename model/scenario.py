@@ -1,15 +1,20 @@
-"""Scenarios: everything that defines one run (parameters, controller, road, duration) as JSON.
+"""Scenarios: the one description of a run (parameters, strategy, road and seed, duration,
+settling time), and its JSON file.
 
-A scenario file written by the dashboard or by :func:`scenario_to_json` loads back into the
-same :class:`Scenario`, so a run can be repeated exactly from the CLI (``--scenario FILE``).
+The dashboard, ``emd-lab sim`` and the paper's experiments all build a :class:`Scenario`;
+validation and defaults live here only. A scenario file written by the dashboard or by
+:func:`scenario_to_json` loads back into the same :class:`Scenario`, so a run can be repeated
+exactly from the CLI (``--scenario FILE``).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -17,12 +22,18 @@ import numpy as np
 from model.controllers import CONTROLLER_NAMES, Controller, controller_from_name
 from model.params import PARAM_UNITS, SuspensionParams
 from model.road import ROAD_NAMES, road_spectrum
-from model.road_profile import RoadProfile, RoadProfileError, iso_profile_for_run
+from model.road_profile import RoadProfile, RoadProfileError, check_plausible, iso_profile_for_run
+from model.sim_metrics import SimulationMetrics, simulation_metrics
+from model.simulation import SimulationResult, simulate
 
 __all__ = [
     "Scenario",
     "ScenarioError",
     "SCENARIO_FORMAT",
+    "DEFAULT_DURATION_S",
+    "SYNTHESISED_SETTLE_S",
+    "MIN_METRIC_WINDOW_S",
+    "PROFILE_ROAD",
     "scenario_to_json",
     "scenario_from_json",
     "load_scenario",
@@ -31,74 +42,177 @@ __all__ = [
 SCENARIO_FORMAT = "emd-suspension-lab/scenario"
 SCENARIO_VERSION = 1
 MAX_SCENARIO_BYTES = 20 * 1024 * 1024
+DEFAULT_DURATION_S = 10.0
+"""Simulated time of a run unless said otherwise [s]."""
+SYNTHESISED_SETTLE_S = 1.0
+"""Default settling time on a synthesised random road [s]: its start-up transient is excluded
+from RI, MST and MTD. Loaded profiles default to 0 s (every event on them counts)."""
+MIN_METRIC_WINDOW_S = 0.5
+"""Shortest record the metrics need after the settling time [s]."""
+PROFILE_ROAD = "profile"
+"""Road name of a scenario whose road is a stored :class:`RoadProfile`."""
 
 
 class ScenarioError(ValueError):
-    """A scenario file that cannot be used; the message says which entry is wrong."""
+    """A scenario that cannot be run; the message says which entry is wrong and what is allowed."""
+
+
+def _number(value: object) -> float | None:
+    """``value`` as a finite float, or None if it is not a finite real number."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    try:
+        number = float(value)
+    except OverflowError:
+        return None
+    return number if math.isfinite(number) else None
 
 
 @dataclass(frozen=True)
 class Scenario:
-    """One run of the model.
+    """One run of the model (SI units).
 
     Attributes
     ----------
     params : SuspensionParams
+        Every physical parameter and the vehicle speed.
     controller : str
-        One of ``"passive"``, ``"hybrid"``, ``"skyhook"``.
+        ``"passive"``, ``"hybrid"`` or ``"skyhook"``.
     road : str
-        A road name (``"smooth-highway"``, ``"A"`` … ``"H"``) used with ``seed``, or
-        ``"profile"`` when ``profile`` holds a loaded profile (e.g. from a CSV).
+        A road name (``"smooth-highway"``, ``"A"`` … ``"H"``, case-insensitive) synthesised
+        with ``seed``, or ``"profile"`` when ``profile`` holds the road (e.g. from a CSV).
     seed : int
-        Seed of the synthesised road.
-    duration_s, settle_s : float
-        Simulated time and settling time excluded from the metrics [s].
+        Seed of the synthesised road, ≥ 0.
+    duration_s : float
+        Simulated time [s], > 0; a stored profile must cover it at the speed.
+    settle_s : float, optional
+        Settling time excluded from the metrics [s]; default :data:`SYNTHESISED_SETTLE_S` on a
+        synthesised road, 0 on a stored profile. At most ``duration_s`` − 0.5 s.
     profile : RoadProfile or None
         The road itself, when it is not synthesised.
+
+    Raises
+    ------
+    ScenarioError
+        For an unknown controller or road, a bad seed, duration or settling time, or a profile
+        that is too short; the message names the entry.
     """
 
     params: SuspensionParams = field(default_factory=SuspensionParams)
     controller: str = "passive"
     road: str = "C"
     seed: int = 0
-    duration_s: float = 10.0
-    settle_s: float = 1.0
+    duration_s: float = DEFAULT_DURATION_S
+    settle_s: float | None = None
     profile: RoadProfile | None = None
 
     def __post_init__(self) -> None:
-        if self.controller not in CONTROLLER_NAMES:
+        if not isinstance(self.params, SuspensionParams):
+            raise ScenarioError("params must be a SuspensionParams")
+        if not isinstance(self.controller, str) or self.controller not in CONTROLLER_NAMES:
             raise ScenarioError(
-                f"controller {self.controller!r} is unknown; allowed: {', '.join(CONTROLLER_NAMES)}"
+                f"unknown controller {self.controller!r}; allowed: {', '.join(CONTROLLER_NAMES)}"
             )
-        if self.profile is None and self.road not in ROAD_NAMES:
-            raise ScenarioError(
-                f"road {self.road!r} is unknown; allowed: {', '.join(ROAD_NAMES)} or a profile"
-            )
-        if self.profile is not None and self.road != "profile":
-            raise ScenarioError("a scenario with a profile must have road = 'profile'")
+        self._check_road()
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise ScenarioError(f"seed = {self.seed!r} is out of range: allowed an integer ≥ 0")
-        for name in ("duration_s", "settle_s"):
-            value = getattr(self, name)
-            if not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
-                raise ScenarioError(f"{name} = {value!r} is out of range: allowed a number ≥ 0")
-        if self.duration_s <= 0 or self.settle_s > self.duration_s - 0.5:
+        duration = _number(self.duration_s)
+        if duration is None or duration <= 0:
+            raise ScenarioError(f"duration_s = {self.duration_s!r} is out of range: allowed > 0 s")
+        object.__setattr__(self, "duration_s", duration)
+        default_settle = SYNTHESISED_SETTLE_S if self.profile is None else 0.0
+        settle = default_settle if self.settle_s is None else _number(self.settle_s)
+        if settle is None or not 0.0 <= settle <= duration - MIN_METRIC_WINDOW_S:
             raise ScenarioError(
-                f"duration_s = {self.duration_s!r}, settle_s = {self.settle_s!r}: allowed "
-                "duration_s > 0 and settle_s ≤ duration_s − 0.5"
+                f"settle_s = {self.settle_s!r} is out of range: allowed 0 … duration_s − "
+                f"{MIN_METRIC_WINDOW_S:g} s = {max(duration - MIN_METRIC_WINDOW_S, 0.0):g} s"
             )
+        object.__setattr__(self, "settle_s", settle)
+        if self.profile is not None:
+            available = self.profile.max_duration_s(self.params.speed)
+            if duration > available * (1.0 + 1e-9):
+                raise ScenarioError(
+                    f"road {self.profile.name!r} is too short: it covers {available:.4g} s at "
+                    f"{self.params.speed * 3.6:.4g} km/h, {duration:g} s requested"
+                )
+
+    def _check_road(self) -> None:
+        if self.profile is not None:
+            if not isinstance(self.profile, RoadProfile):
+                raise ScenarioError("profile must be a RoadProfile")
+            if self.road != PROFILE_ROAD:
+                raise ScenarioError(f"a scenario with a profile must have road = {PROFILE_ROAD!r}")
+            return
+        if not isinstance(self.road, str):
+            raise ScenarioError(f"unknown road {self.road!r}; allowed: {_ROADS_ALLOWED}")
+        try:
+            name = road_spectrum(self.road).name
+        except ValueError:
+            raise ScenarioError(f"unknown road {self.road!r}; allowed: {_ROADS_ALLOWED}") from None
+        object.__setattr__(self, "road", name)
+
+    @property
+    def settle(self) -> float:
+        """The settling time [s] (``settle_s`` with its default resolved)."""
+        assert self.settle_s is not None  # resolved in __post_init__
+        return self.settle_s
+
+    @property
+    def synthesised(self) -> bool:
+        """True when the road is synthesised from a PSD (a named road with a seed)."""
+        return self.profile is None
+
+    def replace(self, **changes: Any) -> Scenario:
+        """A copy with ``changes`` applied, validated again.
+
+        A new road or profile without a new ``settle_s`` takes that road's default settling
+        time.
+
+        Raises
+        ------
+        ScenarioError
+            For an unknown field or a bad value.
+        """
+        unknown = sorted(set(changes) - {f.name for f in dataclasses.fields(self)})
+        if unknown:
+            raise ScenarioError(f"unknown scenario entries {', '.join(unknown)}")
+        if ("road" in changes or "profile" in changes) and "settle_s" not in changes:
+            changes["settle_s"] = None
+        return dataclasses.replace(self, **changes)
 
     def controller_obj(self) -> Controller:
         """The resistance law with its constants from ``params``."""
         return controller_from_name(self.controller, self.params)
 
     def road_profile(self) -> RoadProfile:
-        """The road of this scenario: the stored profile or a synthesised one."""
+        """The road: the stored profile, or the synthesised one (cached, it is deterministic)."""
         if self.profile is not None:
             return self.profile
-        return iso_profile_for_run(
-            road_spectrum(self.road), self.params.speed, self.duration_s, self.seed
+        return _synthesised(self.road, self.params.speed, self.duration_s, self.seed)
+
+    def simulate(self, time_step_s: float | None = None) -> SimulationResult:
+        """Run the time-domain model (:func:`model.simulation.simulate`) on this scenario.
+
+        Raises
+        ------
+        ValueError, FloatingPointError
+            For parameters too stiff to simulate or a run that diverges.
+        """
+        return simulate(
+            self.params, self.controller_obj(), self.road_profile(), self.duration_s, time_step_s
         )
+
+    def metrics(self, result: SimulationResult) -> SimulationMetrics:
+        """The metrics of ``result`` after this scenario's settling time."""
+        return simulation_metrics(result, self.settle)
+
+
+_ROADS_ALLOWED = f"{', '.join(ROAD_NAMES)} or {PROFILE_ROAD!r} with a profile"
+
+
+@lru_cache(maxsize=16)
+def _synthesised(road: str, speed_m_s: float, duration_s: float, seed: int) -> RoadProfile:
+    return iso_profile_for_run(road_spectrum(road), speed_m_s, duration_s, seed)
 
 
 def scenario_to_json(scenario: Scenario) -> str:
@@ -111,7 +225,7 @@ def scenario_to_json(scenario: Scenario) -> str:
         "road": scenario.road,
         "seed": scenario.seed,
         "duration_s": scenario.duration_s,
-        "settle_s": scenario.settle_s,
+        "settle_s": scenario.settle,
     }
     if scenario.profile is not None:
         p = scenario.profile
@@ -125,6 +239,60 @@ def scenario_to_json(scenario: Scenario) -> str:
 
 
 _KEYS = {"format", "version", "params", "controller", "road", "seed", "duration_s", "settle_s"}
+_PROFILE_KEYS = {"axis", "name", "x", "elevation_m"}
+
+
+def _parse_document(text: str | bytes) -> dict[str, Any]:
+    if len(text) > MAX_SCENARIO_BYTES:
+        raise ScenarioError(f"scenario is larger than {MAX_SCENARIO_BYTES // 2**20} MiB")
+    try:
+        doc = json.loads(text)
+    except RecursionError:
+        raise ScenarioError("not a scenario: the JSON is nested too deeply") from None
+    except (ValueError, UnicodeDecodeError) as exc:  # JSONDecodeError, over-long integers
+        raise ScenarioError(f"not a JSON document: {exc}") from None
+    if not isinstance(doc, dict):
+        raise ScenarioError("a scenario must be a JSON object")
+    if doc.get("format") != SCENARIO_FORMAT:
+        raise ScenarioError(f"format is {doc.get('format')!r}; expected {SCENARIO_FORMAT!r}")
+    if doc.get("version") != SCENARIO_VERSION or isinstance(doc.get("version"), bool):
+        raise ScenarioError(f"version {doc.get('version')!r} is not supported; expected 1")
+    unknown = sorted(set(doc) - _KEYS - {"profile"})
+    if unknown:
+        raise ScenarioError(
+            f"unknown entries {', '.join(unknown)}; allowed: {', '.join(sorted(_KEYS))}, profile"
+        )
+    return doc
+
+
+def _parse_params(doc: object) -> SuspensionParams:
+    if not isinstance(doc, dict):
+        raise ScenarioError("params must be an object {name: value}")
+    bad = sorted(set(doc) - set(PARAM_UNITS))
+    if bad:
+        raise ScenarioError(
+            f"unknown parameter {', '.join(bad)}; allowed: {', '.join(PARAM_UNITS)}"
+        )
+    try:
+        return SuspensionParams(**doc)
+    except ValueError as exc:
+        raise ScenarioError(f"params: {exc}") from None
+
+
+def _parse_profile(doc: object) -> RoadProfile:
+    if not isinstance(doc, dict) or set(doc) - _PROFILE_KEYS:
+        raise ScenarioError("profile must be an object with axis, name, x, elevation_m")
+    axis, name = doc.get("axis"), doc.get("name", PROFILE_ROAD)
+    if axis not in ("distance", "time") or not isinstance(name, str):
+        raise ScenarioError("profile: axis must be 'distance' or 'time' and name a string")
+    try:
+        x = np.asarray(doc.get("x"), dtype=float)
+        z = np.asarray(doc.get("elevation_m"), dtype=float)
+        profile = RoadProfile(axis=axis, x=x, elevation_m=z, name=name)
+        check_plausible(profile.axis, profile.x, profile.elevation_m, lambda k: f"sample {k}")
+    except (RoadProfileError, TypeError, ValueError, OverflowError) as exc:
+        raise ScenarioError(f"profile: {exc}") from None
+    return profile
 
 
 def scenario_from_json(text: str | bytes) -> Scenario:
@@ -133,52 +301,14 @@ def scenario_from_json(text: str | bytes) -> Scenario:
     Raises
     ------
     ScenarioError
-        Not JSON, wrong format or version, unknown or missing entries, bad values; the
-        message names the entry and what is allowed.
+        Whatever ``text`` holds, if it is not a valid scenario: not JSON (or nested too
+        deeply), wrong format or version, unknown or missing entries, bad values, an
+        implausible road profile; the message names the entry and what is allowed. No other
+        exception escapes.
     """
-    if len(text) > MAX_SCENARIO_BYTES:
-        raise ScenarioError(f"scenario is larger than {MAX_SCENARIO_BYTES // 2**20} MiB")
-    try:
-        doc = json.loads(text)
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise ScenarioError(f"not a JSON document: {exc}") from None
-    if not isinstance(doc, dict):
-        raise ScenarioError("a scenario must be a JSON object")
-    if doc.get("format") != SCENARIO_FORMAT:
-        raise ScenarioError(f"format is {doc.get('format')!r}; expected {SCENARIO_FORMAT!r}")
-    if doc.get("version") != SCENARIO_VERSION:
-        raise ScenarioError(f"version {doc.get('version')!r} is not supported; expected 1")
-    unknown = sorted(set(doc) - _KEYS - {"profile"})
-    if unknown:
-        raise ScenarioError(
-            f"unknown entries {', '.join(unknown)}; allowed: {', '.join(sorted(_KEYS))}, profile"
-        )
-    params_doc = doc.get("params", {})
-    if not isinstance(params_doc, dict):
-        raise ScenarioError("params must be an object {name: value}")
-    bad = sorted(set(params_doc) - set(PARAM_UNITS))
-    if bad:
-        raise ScenarioError(
-            f"unknown parameter {', '.join(bad)}; allowed: {', '.join(PARAM_UNITS)}"
-        )
-    try:
-        params = SuspensionParams(**params_doc)
-    except ValueError as exc:
-        raise ScenarioError(f"params: {exc}") from None
-    profile = None
-    if "profile" in doc:
-        p = doc["profile"]
-        if not isinstance(p, dict) or set(p) - {"axis", "name", "x", "elevation_m"}:
-            raise ScenarioError("profile must be an object with axis, name, x, elevation_m")
-        try:
-            profile = RoadProfile(
-                axis=p.get("axis"),
-                x=np.asarray(p.get("x"), dtype=float),
-                elevation_m=np.asarray(p.get("elevation_m"), dtype=float),
-                name=str(p.get("name", "profile")),
-            )
-        except (RoadProfileError, TypeError, ValueError) as exc:
-            raise ScenarioError(f"profile: {exc}") from None
+    doc = _parse_document(text)
+    params = _parse_params(doc.get("params", {}))
+    profile = _parse_profile(doc["profile"]) if "profile" in doc else None
     kwargs = {
         k: doc[k] for k in ("controller", "road", "seed", "duration_s", "settle_s") if k in doc
     }
@@ -186,10 +316,17 @@ def scenario_from_json(text: str | bytes) -> Scenario:
 
 
 def load_scenario(path: str | os.PathLike[str]) -> Scenario:
-    """Read a scenario file (see :func:`scenario_from_json`)."""
+    """Read a scenario file (see :func:`scenario_from_json`).
+
+    Raises
+    ------
+    ScenarioError
+        If the file cannot be read or is not a valid scenario.
+    """
     try:
         with open(path, "rb") as fh:
             data = fh.read(MAX_SCENARIO_BYTES + 1)
-    except OSError as exc:
-        raise ScenarioError(f"cannot read {os.fspath(path)!r}: {exc.strerror}") from None
+    except (OSError, ValueError) as exc:  # ValueError: a path with a NUL byte
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        raise ScenarioError(f"cannot read {os.fspath(path)!r}: {reason}") from None
     return scenario_from_json(data)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -11,7 +12,14 @@ from scipy import signal
 from model.simulation import SimulationResult
 from model.weighting import wk_filter
 
-__all__ = ["SimulationMetrics", "WelchPsds", "simulation_metrics", "welch_psds", "settle_index"]
+__all__ = [
+    "SimulationMetrics",
+    "METRIC_KEYS",
+    "WelchPsds",
+    "simulation_metrics",
+    "welch_psds",
+    "settle_index",
+]
 
 
 @dataclass(frozen=True)
@@ -34,6 +42,8 @@ class SimulationMetrics:
         Relative closing error of the circuit's energy balance.
     settle_s, duration_s : float
         Settling time excluded from RI, MST, MTD and the record length [s].
+    time_step_s : float
+        Integration step of the run [s].
     """
 
     ride_index_m_s2: float
@@ -47,6 +57,15 @@ class SimulationMetrics:
     energy_balance_error: float
     settle_s: float
     duration_s: float
+    time_step_s: float
+
+    def as_dict(self) -> dict[str, float]:
+        """The metrics by their ``emd-lab sim --json`` keys (SI units, as the names say)."""
+        return dataclasses.asdict(self)
+
+
+METRIC_KEYS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(SimulationMetrics))
+"""Keys of :meth:`SimulationMetrics.as_dict` (and of ``emd-lab sim --json``)."""
 
 
 @dataclass(frozen=True)
@@ -112,6 +131,7 @@ def simulation_metrics(result: SimulationResult, settle_s: float = 1.0) -> Simul
         energy_balance_error=result.energy_balance_error,
         settle_s=float(result.time_s[k]),
         duration_s=float(result.time_s[-1]),
+        time_step_s=float(result.time_step_s),
     )
 
 

@@ -19,7 +19,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import signal
 
-__all__ = ["wk_magnitude", "wk_polynomials", "wk_lti", "wk_digital_sos", "wk_filter"]
+__all__ = [
+    "wk_magnitude",
+    "wk_polynomials",
+    "wk_lti",
+    "wk_digital_sos",
+    "wk_filter",
+    "COMFORT_BANDS",
+    "comfort_band",
+]
 
 _F1, _Q1 = 0.4, 1.0 / math.sqrt(2.0)
 _F2, _Q2 = 100.0, 1.0 / math.sqrt(2.0)
@@ -101,3 +109,34 @@ def wk_filter(acc_m_s2: ArrayLike, fs_hz: float) -> NDArray[np.float64]:
     Returns the weighted acceleration [m/s²], whose r.m.s. is the ISO 2631-1 ride value a_w.
     """
     return signal.sosfilt(wk_digital_sos(float(fs_hz)), np.asarray(acc_m_s2, dtype=float))
+
+
+COMFORT_BANDS: tuple[tuple[float, float, str], ...] = (
+    (0.0, 0.315, "not uncomfortable"),
+    (0.315, 0.63, "a little uncomfortable"),
+    (0.5, 1.0, "fairly uncomfortable"),
+    (0.8, 1.6, "uncomfortable"),
+    (1.25, 2.5, "very uncomfortable"),
+    (2.0, math.inf, "extremely uncomfortable"),
+)
+"""ISO 2631-1:1997 Annex C.2.3: comfort reactions to a weighted r.m.s. acceleration [m/s²]
+(the bands overlap on purpose)."""
+
+
+def comfort_band(ri_m_s2: float) -> str:
+    """ISO 2631-1 comfort reaction(s) for a ride index RI [m/s²], e.g. "a little uncomfortable".
+
+    Where the standard's bands overlap both are named ("a little / fairly uncomfortable").
+
+    Raises
+    ------
+    ValueError
+        If ``ri_m_s2`` is negative or not a number.
+    """
+    if not ri_m_s2 >= 0.0:
+        raise ValueError(f"RI = {ri_m_s2!r} m/s² is out of range: allowed ≥ 0")
+    names = [name for lo, hi, name in COMFORT_BANDS if lo <= ri_m_s2 < hi]
+    if len(names) == 1:
+        return names[0]
+    first, second = names[0], names[-1]
+    return f"{first.removesuffix(' uncomfortable')} / {second}"

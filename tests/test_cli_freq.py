@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.cli import build_parser, main
+from app.cli.main import build_parser, main
 from model.params import PARAM_UNITS, SuspensionParams
 from model.road import road_spectrum
 from model.spectral import frequency_panel, psd_peaks, ride_index

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.cli import main
+from app.cli.main import main
 from model.controllers import controller_from_name
 from model.params import SuspensionParams
 from model.road import road_spectrum
@@ -30,6 +30,7 @@ JSON_KEYS = {
     "energy_friction_j",
     "energy_capacitor_j",
     "energy_balance_error",
+    "settle_s",
     "duration_s",
     "time_step_s",
 }
@@ -67,6 +68,7 @@ def test_json_summary(capsys, controller: str) -> None:
     assert set(data) == JSON_KEYS
     assert all(isinstance(v, float) and math.isfinite(v) for v in data.values())
     assert data["duration_s"] == pytest.approx(2.0)
+    assert data["settle_s"] == pytest.approx(1.0)  # the default on a synthesised road
     assert data["time_step_s"] == pytest.approx(2e-4)
     assert abs(data["energy_balance_error"]) < 1e-3
     # Same numbers as the library run of the same case (road D, seed 0, settle 1 s).

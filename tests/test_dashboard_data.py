@@ -11,18 +11,14 @@ import time
 import numpy as np
 import pytest
 
-from app.cli_sim import OUT_COLUMNS, write_time_series
-from app.compute import DURATION_S, Inputs, compute_time
-from app.gui import InputError, check_control_ranges
-from app.paper_data import (
-    FIGURE_BUTTONS,
-    FIGURE_CONDITIONS,
-    PaperData,
-    PaperResults,
-    compute_paper_results,
-)
-from app.paper_figures import FIGURE_TITLES
+from app.dashboard.controls import InputError, check_control_ranges
+from app.dashboard.paper_tab import FIGURE_BUTTONS, FIGURE_SCENARIOS
+from app.dashboard.pipeline import compute_time
+from app.paper.data import PaperData, PaperResults, compute_paper_results
+from app.paper.figures import FIGURE_TITLES
 from model.params import SuspensionParams
+from model.scenario import DEFAULT_DURATION_S, Scenario
+from model.timeseries import OUT_COLUMNS, write_time_series
 
 
 def _fake(delay_s: float = 0.0, fail: bool = False):
@@ -61,17 +57,17 @@ def test_paper_data_failure_is_reported_not_raised(caplog: pytest.LogCaptureFixt
 
 
 def test_every_button_has_a_figure_and_conditions_that_fit_the_controls() -> None:
-    assert set(FIGURE_BUTTONS.values()) == set(FIGURE_TITLES) == set(FIGURE_CONDITIONS)
+    assert set(FIGURE_BUTTONS.values()) == set(FIGURE_TITLES) == set(FIGURE_SCENARIOS)
     for label, key in FIGURE_BUTTONS.items():
         assert FIGURE_TITLES[key].startswith(label + " "), (label, key)
-        cond = FIGURE_CONDITIONS[key]
+        cond = FIGURE_SCENARIOS[key].scenario
         check_control_ranges(cond.params)
         assert cond.params.speed == pytest.approx(72 / 3.6)
-    assert FIGURE_CONDITIONS["fig07"].params.R == 5.5
-    assert FIGURE_CONDITIONS["fig04"].params.Li == 0.002
-    assert FIGURE_CONDITIONS["fig13"].params.alpha == 0.2
-    assert FIGURE_CONDITIONS["fig17"].params.alpha == 1.0
-    assert {FIGURE_CONDITIONS[k].road for k in ("fig13", "fig16", "fig18")} == {"C"}
+    assert FIGURE_SCENARIOS["fig07"].scenario.params.R == 5.5
+    assert FIGURE_SCENARIOS["fig04"].scenario.params.Li == 0.002
+    assert FIGURE_SCENARIOS["fig13"].scenario.params.alpha == 0.2
+    assert FIGURE_SCENARIOS["fig17"].scenario.params.alpha == 1.0
+    assert {FIGURE_SCENARIOS[k].scenario.road for k in ("fig13", "fig16", "fig18")} == {"C"}
 
 
 def test_control_ranges_reject_values_outside_the_sliders() -> None:
@@ -96,11 +92,10 @@ def test_paper_results_come_from_the_computed_data() -> None:
 
 
 def test_reduced_run_keeps_the_final_sample_and_writes_the_cli_columns() -> None:
-    inputs = Inputs(params=SuspensionParams(), controller="hybrid", road="C", seed=0)
-    out = compute_time(inputs)
+    out = compute_time(Scenario(controller="hybrid", road="C", seed=0))
     assert out is not None
     run = out.run
-    assert run.time_s[-1] == pytest.approx(DURATION_S)
+    assert run.time_s[-1] == pytest.approx(DEFAULT_DURATION_S)
     assert run.capacitor_v[-1] == run.metrics.capacitor_voltage_final_v
     assert np.all(np.diff(run.time_s) > 0)
     text = io.StringIO()

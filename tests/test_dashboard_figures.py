@@ -8,10 +8,10 @@ import base64
 import numpy as np
 import pytest
 
-from app.compute import Inputs, compute_frequency, compute_time
-from app.figures import psd_figure
-from app.scene import helix_points, helix_tube
-from model.params import SuspensionParams
+from app.dashboard.figures import psd_figure
+from app.dashboard.geometry import helix_points, helix_tube
+from app.dashboard.pipeline import compute_frequency, compute_time
+from model.scenario import Scenario
 
 
 def _decode(arr: dict) -> np.ndarray:
@@ -20,8 +20,8 @@ def _decode(arr: dict) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def outputs():
-    inputs = Inputs(params=SuspensionParams(), controller="hybrid", road="smooth-highway", seed=0)
-    return compute_frequency(inputs), compute_time(inputs)
+    scenario = Scenario(controller="hybrid", road="smooth-highway", seed=0)
+    return compute_frequency(scenario), compute_time(scenario)
 
 
 def test_psd_figure_holds_the_model_psds_on_two_panels(outputs) -> None:

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.cli import main
+from app.cli.main import main
 
 FIGS = ("04", "05", "06", "07", "08", "09", "13", "14", "15", "16", "17", "18")
 CONFIGS = ["PEMSS", *(f"A alpha={a:.1f}" for a in (0, 0.2, 0.4, 0.6, 0.8, 1.0)), "B"]

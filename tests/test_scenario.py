@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.cli import main
+from app.cli.main import main
 from model.params import SuspensionParams
 from model.road_profile import RoadProfile
 from model.scenario import (

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from app.cli_sim import OUT_COLUMNS
-from app.paper_data import FIGURE_BUTTONS
+from app.dashboard.paper_tab import FIGURE_BUTTONS
+from model.timeseries import OUT_COLUMNS
 from tests.browser.harness import (
     ADVANCED_LABELS,
     SIX_SLIDERS,

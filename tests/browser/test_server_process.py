@@ -12,13 +12,12 @@ import time
 import psutil
 import pytest
 
-from app.server import PortInUseError, check_port_free
+from app.cli.main import build_parser
+from app.dashboard.server import PortInUseError, check_port_free
 from tests.browser.harness import REPO, ServerProcess, free_port, headless_tab
 
 
 def test_serve_defaults_to_localhost_8080() -> None:
-    from app.cli import build_parser
-
     args = build_parser().parse_args(["serve"])
     assert (args.host, args.port) == ("127.0.0.1", 8080)
 

@@ -1,9 +1,9 @@
 """Plotly figures and text readouts of the dashboard, built from model results.
 
 Display edge: SI values from the model are converted here (Hz, dB, degrees, mm, km/h). Figures
-are assembled as plain dicts with float32 arrays packed base64 (as plotly does) on a prebuilt
-layout, and serialised directly (:class:`PrebuiltFigure`): ``make_subplots`` and plotly's
-validation would cost 10–30 ms per update.
+are assembled as plain dicts on a prebuilt layout and serialised directly
+(:class:`app.plots.PrebuiltFigure`): ``make_subplots`` and plotly's validation would cost
+10–30 ms per update.
 
 Every figure's ``layout.meta`` carries ``{"kind": ..., "gen": ...}``: the kind names the plot
 (``bode``, ``psd``, ``voltage``) and ``gen`` the recompute generation that produced it, so the
@@ -12,67 +12,34 @@ browser tests and the benchmark can tell when an update has been drawn.
 
 from __future__ import annotations
 
-import base64
 import copy
-import json
 import math
 from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
-import plotly.graph_objects as go
-from numpy.typing import ArrayLike
+from numpy.typing import NDArray
 
-from app.compute import ControllerRun, FrequencyOutputs, TimeOutputs
-from model.controllers import CONTROLLER_NAMES
+from app.dashboard.pipeline import ControllerRun, FrequencyOutputs, TimeOutputs
+from app.plots import PrebuiltFigure, f32, message_annotation
+from model.controllers import CONTROLLER_NAMES, CONTROLLER_SHORT_LABELS
+from model.weighting import comfort_band
 
 __all__ = [
     "FREQ_RANGE_HZ",
     "STRATEGY_COLORS",
-    "COMFORT_BANDS",
-    "comfort_band",
     "bode_figure",
     "psd_figure",
     "voltage_figure",
     "metrics_markdown",
     "empty_figure",
-    "PrebuiltFigure",
-    "message_annotation",
 ]
 
 FREQ_RANGE_HZ = (0.1, 100.0)
 STRATEGY_COLORS = {"passive": "#7f7f7f", "hybrid": "#1f77b4", "skyhook": "#d62728"}
-SHORT_LABELS = {"passive": "PEMSS", "hybrid": "SAEMSS-A", "skyhook": "SAEMSS-B"}
 _H_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c")
 _MAX_PLOT_POINTS = 600  # E(t) trace; E is smooth (the capacitor integrates)
 _WELCH_POINTS = 150
-
-COMFORT_BANDS: tuple[tuple[float, float, str], ...] = (
-    (0.0, 0.315, "not uncomfortable"),
-    (0.315, 0.63, "a little uncomfortable"),
-    (0.5, 1.0, "fairly uncomfortable"),
-    (0.8, 1.6, "uncomfortable"),
-    (1.25, 2.5, "very uncomfortable"),
-    (2.0, math.inf, "extremely uncomfortable"),
-)
-"""ISO 2631-1:1997 Annex C.2.3: comfort reactions to a weighted r.m.s. acceleration [m/s²]
-(the bands overlap on purpose)."""
-
-
-def comfort_band(ri_m_s2: float) -> str:
-    """ISO 2631-1 comfort reaction(s) for a ride index RI [m/s²], e.g. "a little uncomfortable".
-
-    Where the standard's bands overlap both are named ("a little / fairly uncomfortable").
-    """
-    names = [name for lo, hi, name in COMFORT_BANDS if lo <= ri_m_s2 < hi]
-    if len(names) == 1:
-        return names[0]
-    first, second = names[0], names[-1]
-    return f"{first.removesuffix(' uncomfortable')} / {second}"
-
-
-def _f32(values: ArrayLike) -> np.ndarray:
-    return np.ascontiguousarray(np.asarray(values, dtype=np.float32))
 
 
 def _font() -> dict[str, Any]:
@@ -188,43 +155,6 @@ def _layout(template: Mapping[str, Any], gen: int) -> dict[str, Any]:
     return layout
 
 
-def _encode(obj: Any) -> Any:
-    """Numpy arrays → plotly.js typed-array specs (base64), recursively."""
-    if isinstance(obj, np.ndarray):
-        return {"dtype": _DTYPES[obj.dtype.str[1:]], "bdata": base64.b64encode(obj).decode()}
-    if isinstance(obj, dict):
-        return {k: _encode(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_encode(v) for v in obj]
-    return obj
-
-
-_DTYPES = {"f4": "f4", "f8": "f8", "i4": "i4", "u1": "u1"}
-
-
-class PrebuiltFigure(go.Figure):
-    """A ``go.Figure`` whose JSON is built directly from a dict, skipping validation.
-
-    viser sends ``figure.to_json()``; plotly's validation of ~10 traces costs 10–20 ms per
-    update, while this costs well under 1 ms. The dict is the plotly.js figure schema; numpy
-    arrays are packed base64 like plotly does. ``spec`` keeps the (encoded) dict for tests.
-    """
-
-    def __init__(self, spec: dict[str, Any]) -> None:
-        super().__init__()
-        self._spec = _encode(spec)
-        self._json = json.dumps(self._spec, separators=(",", ":"), allow_nan=False)
-
-    @property
-    def spec(self) -> dict[str, Any]:
-        """The figure as a plotly.js dict (arrays as typed-array specs)."""
-        return self._spec
-
-    def to_json(self, *args: Any, **kwargs: Any) -> str:
-        """The figure's JSON (plotly.js schema)."""
-        return self._json
-
-
 def _figure(data: list[dict[str, Any]], layout: dict[str, Any]) -> PrebuiltFigure:
     return PrebuiltFigure({"data": data, "layout": layout})
 
@@ -237,23 +167,10 @@ def empty_figure(kind: str, message: str = "computing…") -> PrebuiltFigure:
     return _figure([], layout)
 
 
-def message_annotation(message: str) -> dict[str, Any]:
-    """A grey plotly annotation with ``message`` in the middle of an empty plot."""
-    return {
-        "text": message,
-        "xref": "paper",
-        "yref": "paper",
-        "x": 0.5,
-        "y": 0.5,
-        "showarrow": False,
-        "font": {"size": 12, "color": "#888"},
-    }
-
-
 def bode_figure(freq: FrequencyOutputs, gen: int = 0) -> PrebuiltFigure:
     """Magnitude [dB] and phase [°] of H1 (re 1 s⁻²), H2, H3 over 0.1–100 Hz (log)."""
     resp = freq.panel.response
-    f = _f32(resp.freq_hz)
+    f = f32(resp.freq_hz)
     data: list[dict[str, Any]] = []
     names = ("H1 body acc./z_g [dB re 1/s²]", "H2 susp. travel/z_g", "H3 tyre defl./z_g")
     for h, name, color in zip((resp.h1, resp.h2, resp.h3), names, _H_COLORS, strict=True):
@@ -264,7 +181,7 @@ def bode_figure(freq: FrequencyOutputs, gen: int = 0) -> PrebuiltFigure:
                 "type": "scatter",
                 "mode": "lines",
                 "x": f,
-                "y": _f32(mag_db),
+                "y": f32(mag_db),
                 "name": name,
                 "legendgroup": name,
                 "line": {"color": color, "width": 1.6},
@@ -277,7 +194,7 @@ def bode_figure(freq: FrequencyOutputs, gen: int = 0) -> PrebuiltFigure:
                 "type": "scatter",
                 "mode": "lines",
                 "x": f,
-                "y": _f32(phase),
+                "y": f32(phase),
                 "name": name,
                 "legendgroup": name,
                 "showlegend": False,
@@ -289,7 +206,9 @@ def bode_figure(freq: FrequencyOutputs, gen: int = 0) -> PrebuiltFigure:
     return _figure(data, _layout(_BODE_LAYOUT, gen))
 
 
-def _welch_band(freq_hz: np.ndarray, *psds: np.ndarray) -> tuple[np.ndarray, ...]:
+def _welch_band(
+    freq_hz: NDArray[np.float64], *psds: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], ...]:
     """Welch bins inside the plotted band, thinned to ~50 per decade on the log axis."""
     band = np.flatnonzero((freq_hz >= FREQ_RANGE_HZ[0]) & (freq_hz <= FREQ_RANGE_HZ[1]))
     if band.size == 0:
@@ -312,7 +231,7 @@ def psd_figure(
     data: list[dict[str, Any]] = []
     if freq is not None and freq.has_road_psd:
         p = freq.panel
-        f = _f32(p.freq_hz)
+        f = f32(p.freq_hz)
         analytic = (
             p.road_psd,
             p.psd_body_acceleration,
@@ -325,7 +244,7 @@ def psd_figure(
                     "type": "scatter",
                     "mode": "lines",
                     "x": f,
-                    "y": _f32(y),
+                    "y": f32(y),
                     "name": f"analytic: {name}",
                     "legendgroup": name,
                     "line": {"color": color, "width": 1.4},
@@ -357,8 +276,8 @@ def psd_figure(
                 {
                     "type": "scatter",
                     "mode": "lines",
-                    "x": _f32(fw[positive]),
-                    "y": _f32(y[positive]),
+                    "x": f32(fw[positive]),
+                    "y": f32(y[positive]),
                     "name": f"Welch: {name}",
                     "legendgroup": name,
                     "showlegend": in_legend,
@@ -368,7 +287,7 @@ def psd_figure(
                 }
             )
         layout["title"]["text"] = _PSD_TITLE.replace(
-            "the simulation", f"the {SHORT_LABELS[run.controller]} simulation"
+            "the simulation", f"the {CONTROLLER_SHORT_LABELS[run.controller]} simulation"
         )
     if freq is not None and not freq.has_road_psd:
         layout["title"]["text"] = (
@@ -377,9 +296,9 @@ def psd_figure(
     return _figure(data, layout)
 
 
-def _decimate(t: np.ndarray, *ys: np.ndarray) -> tuple[np.ndarray, ...]:
+def _decimate(t: NDArray[np.float64], *ys: NDArray[np.float64]) -> tuple[NDArray[np.float32], ...]:
     stride = max(math.ceil(t.size / _MAX_PLOT_POINTS), 1)
-    return tuple(_f32(a[::stride]) for a in (t, *ys))
+    return tuple(f32(a[::stride]) for a in (t, *ys))
 
 
 def voltage_figure(time: TimeOutputs, cursor_s: float = 0.0, gen: int = 0) -> PrebuiltFigure:
@@ -395,7 +314,7 @@ def voltage_figure(time: TimeOutputs, cursor_s: float = 0.0, gen: int = 0) -> Pr
                 "mode": "lines",
                 "x": t,
                 "y": e,
-                "name": SHORT_LABELS[name] + (" (animated)" if selected else ""),
+                "name": CONTROLLER_SHORT_LABELS[name] + (" (animated)" if selected else ""),
                 "line": {"color": STRATEGY_COLORS[name], "width": 2.6 if selected else 1.3},
                 "hovertemplate": "%{y:.3f} V",
             }
@@ -437,7 +356,10 @@ def metrics_markdown(freq: FrequencyOutputs | None, time: TimeOutputs | None) ->
         return "\n".join(lines)
     header = [
         "",
-        *(SHORT_LABELS[n] + (" ▶" if n == time.selected else "") for n in CONTROLLER_NAMES),
+        *(
+            CONTROLLER_SHORT_LABELS[n] + (" ▶" if n == time.selected else "")
+            for n in CONTROLLER_NAMES
+        ),
     ]
     rows: list[list[str]] = [
         ["RI [m/s²]"],

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ["ABOUT_MARKDOWN"]
+__all__ = ["ABOUT_MARKDOWN", "about_markdown"]
 
 ABOUT_MARKDOWN = """
 ### The model
@@ -70,3 +70,8 @@ R_min, R_max) if ż_s ż_su ≥ 0 else R_max (Eq. 19).
 - "Max of G_Zsu / G_Zug" are peak values over frequency of the PSDs of Eq. 10, per rad/s.
 - The time simulation starts at rest with E = 0 and the road shifted so that z_g(0) = 0.
 """
+
+
+def about_markdown() -> str:
+    """The About tab's text (markdown)."""
+    return ABOUT_MARKDOWN

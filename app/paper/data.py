@@ -1,15 +1,11 @@
-"""The dashboard's "Paper" tab: data of the paper's figures and claims, and each figure's
-conditions.
+"""The paper's experiments turned into figures and a claims table, computed once per server.
 
-:class:`PaperData` computes the paper's experiments (:mod:`model.paper` with
-``plan(quick=True)``, about 3 s) **once per server**, in a background thread started with the
-server, then turns them into ready-to-send figures (:func:`app.paper_figures.to_plotly`) and
-the claims table (:func:`model.claims.evaluate_claims`). The result is immutable and shared
-read-only by every tab; a tab never waits for it: :meth:`PaperData.get` returns None until it
-is ready and :meth:`PaperData.subscribe` calls back when it is.
-
-:data:`FIGURE_CONDITIONS` says which controls each figure button sets (the conditions under
-which the paper drew that figure).
+:func:`compute_paper_results` runs :mod:`model.paper` (``plan(quick=True)``: about 3 s) and
+turns the data into ready-to-send figures (:func:`app.paper.figures.to_plotly`) and the claims
+table (:func:`model.claims.evaluate_claims`). :class:`PaperData` does it in a background thread
+started with the server; the result is immutable and shared read-only by every tab, and a tab
+never waits for it: :meth:`PaperData.get` returns None until it is ready and
+:meth:`PaperData.subscribe` calls back when it is.
 """
 
 from __future__ import annotations
@@ -21,97 +17,15 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from app.figures import PrebuiltFigure, message_annotation
-from app.paper_figures import FigureSpec
-from model.claims import Claim
-from model.params import SuspensionParams
+from app.paper.figures import FigureSpec, paper_figures, to_plotly
+from app.paper.report import claims_markdown, conditions_text
+from app.plots import PrebuiltFigure
+from model.claims import Claim, evaluate_claims
+from model.paper import frequency_sweeps, plan, time_comparison
 
-__all__ = [
-    "FIGURE_BUTTONS",
-    "FigureConditions",
-    "FIGURE_CONDITIONS",
-    "PaperResults",
-    "PaperData",
-    "paper_placeholder",
-]
+__all__ = ["PaperResults", "PaperData", "compute_paper_results"]
 
 log = logging.getLogger("emd_lab.dashboard")
-
-FIGURE_BUTTONS: dict[str, str] = {
-    f"Fig. {n}": f"fig{n:02d}" for n in (4, 5, 6, 7, 8, 9, 13, 14, 15, 16, 17, 18)
-}
-"""Button label → figure key of :func:`app.paper_figures.paper_figures`."""
-
-
-@dataclass(frozen=True)
-class FigureConditions:
-    """The controls a figure button sets: the paper's parameters with a few changed.
-
-    Attributes
-    ----------
-    changes : dict
-        Parameters (SI) that differ from :class:`SuspensionParams` (the paper's values).
-    controller : str
-        Animated strategy: ``"passive"``, ``"hybrid"`` or ``"skyhook"``.
-    road : str
-        ``"smooth-highway"`` or an ISO 8608 class.
-    seed : int
-        Seed of a synthesised road.
-    note : str
-        What the dashboard then shows, in one sentence (markdown).
-    """
-
-    changes: dict[str, float]
-    controller: str
-    road: str
-    seed: int
-    note: str
-
-    @property
-    def params(self) -> SuspensionParams:
-        """The paper's parameters with :attr:`changes` applied."""
-        return SuspensionParams().replace(**self.changes)
-
-
-_SWEEP_R = FigureConditions(
-    {"Li": 0.002, "speed": 20.0},
-    "passive",
-    "smooth-highway",
-    0,
-    "PEMSS on the smooth highway, L_i = 2 mH, 72 km/h (the figure sweeps R; the Bode and PSD "
-    "plots show R = 5.5 Ω).",
-)
-_SWEEP_LI = FigureConditions(
-    {"R": 5.5, "speed": 20.0},
-    "passive",
-    "smooth-highway",
-    0,
-    "PEMSS on the smooth highway, R = 5.5 Ω, 72 km/h (the figure sweeps L_i; the Bode and "
-    "PSD plots show L_i = 2 mH).",
-)
-_TIME_A02 = FigureConditions(
-    {"alpha": 0.2, "speed": 20.0},
-    "hybrid",
-    "C",
-    0,
-    "ISO 8608 class C, seed 0, 72 km/h, paper parameters; SAEMSS-A α = 0.2 animated (the "
-    "time-domain tab compares it with PEMSS and SAEMSS-B).",
-)
-_TIME_A1 = FigureConditions(
-    {"alpha": 1.0, "speed": 20.0},
-    "hybrid",
-    "C",
-    0,
-    "ISO 8608 class C, seed 0, 72 km/h, paper parameters; SAEMSS-A α = 1 animated (its Welch "
-    "PSDs beside the analytic PEMSS ones).",
-)
-FIGURE_CONDITIONS: dict[str, FigureConditions] = {
-    **dict.fromkeys(("fig04", "fig05", "fig06"), _SWEEP_R),
-    **dict.fromkeys(("fig07", "fig08", "fig09"), _SWEEP_LI),
-    **dict.fromkeys(("fig13", "fig14", "fig15", "fig16"), _TIME_A02),
-    **dict.fromkeys(("fig17", "fig18"), _TIME_A1),
-}
-"""Figure key → the conditions its button sets."""
 
 
 @dataclass(frozen=True)
@@ -124,7 +38,7 @@ class PaperResults:
         Figure key (``"fig04"`` … ``"fig18"``) → plotly figure, ``layout.meta.kind ==
         "paper"``, serialised once.
     claims : tuple of Claim
-        C1–C10 judged from the computed data.
+        The paper's claims judged from the computed data.
     claims_markdown : str
         The claims table with the run's conditions (markdown).
     elapsed_s : float
@@ -138,8 +52,6 @@ class PaperResults:
 
 
 def _paper_figure(spec: FigureSpec) -> PrebuiltFigure:
-    from app.paper_figures import to_plotly
-
     fig = to_plotly(spec)
     fig.update_layout(
         meta={"kind": "paper", "key": spec.key},
@@ -152,31 +64,8 @@ def _paper_figure(spec: FigureSpec) -> PrebuiltFigure:
     return PrebuiltFigure(json.loads(fig.to_json()))
 
 
-def paper_placeholder(message: str) -> PrebuiltFigure:
-    """An empty figure of kind ``paper`` with ``message`` in its middle."""
-    return PrebuiltFigure(
-        {
-            "data": [],
-            "layout": {
-                "meta": {"kind": "paper", "key": None},
-                "xaxis": {"visible": False},
-                "yaxis": {"visible": False},
-                "paper_bgcolor": "white",
-                "plot_bgcolor": "white",
-                "margin": {"l": 10, "r": 10, "t": 10, "b": 10, "autoexpand": False},
-                "annotations": [message_annotation(message)],
-            },
-        }
-    )
-
-
 def compute_paper_results(quick: bool = True) -> PaperResults:
     """Run the paper's experiments and build the figures and the claims table (~3 s quick)."""
-    from app.paper_figures import paper_figures
-    from app.reproduce import claims_markdown, conditions_text
-    from model.claims import evaluate_claims
-    from model.paper import frequency_sweeps, plan, time_comparison
-
     t0 = time.perf_counter()
     exp = plan(quick)
     sweeps = frequency_sweeps(exp)
@@ -230,13 +119,14 @@ class PaperData:
     def _run(self) -> None:
         if self._after is not None:
             self._after.wait()
+        result: PaperResults | None = None
+        error: str | None = None
         try:
             result = self._compute(self._quick)
         except Exception as exc:  # a bug: every tab says so, the dashboard keeps working
             log.exception("computing the paper's figures failed")
-            result, error = None, f"{type(exc).__name__}: {exc}"
+            error = f"{type(exc).__name__}: {exc}"
         else:
-            error = None
             log.info("paper figures ready in %.1f s", result.elapsed_s)
         with self._lock:
             self._result, self._error = result, error

@@ -1,11 +1,12 @@
-"""The coalescing recompute worker: newest values win, a stale result never lands."""
+"""The coalescing recompute worker (no browser): newest request wins, a stale result never
+lands."""
 
 from __future__ import annotations
 
 import threading
 import time
 
-from app.session import RecomputeWorker
+from app.dashboard.worker import RecomputeWorker
 
 
 def _wait_idle(worker: RecomputeWorker, timeout_s: float = 10.0) -> None:
@@ -19,17 +20,22 @@ def test_bursts_are_coalesced_and_results_land_in_order() -> None:
     started: list[int] = []
     landed: list[int] = []
 
-    def compute(gen: int, is_current) -> None:
+    def compute(gen: int, payload: int, is_current) -> None:
+        assert payload == gen  # each request's own payload reaches the computation
         started.append(gen)
         time.sleep(0.01)  # "heavy" work
         if is_current():
             landed.append(gen)
 
     worker = RecomputeWorker(compute, name="test-worker")
+    lock = threading.Lock()
+
+    def submit() -> None:
+        with lock:  # payload = its generation (the session numbers its reads the same way)
+            worker.submit(worker.generation + 1)
+
     worker.start()
-    threads = [
-        threading.Thread(target=lambda: [worker.request() for _ in range(50)]) for _ in range(4)
-    ]
+    threads = [threading.Thread(target=lambda: [submit() for _ in range(50)]) for _ in range(4)]
     for t in threads:
         t.start()
     for t in threads:
@@ -40,22 +46,22 @@ def test_bursts_are_coalesced_and_results_land_in_order() -> None:
     assert len(started) < 50, f"{len(started)} computations for 200 requests: not coalesced"
     assert started == sorted(started) and landed == sorted(landed)
     assert landed[-1] == 200, "the newest request must be the one that lands last"
-    assert not worker._thread.is_alive()
+    assert not worker.alive
 
 
 def test_an_exception_does_not_kill_the_worker(caplog) -> None:
     calls: list[int] = []
 
-    def compute(gen: int, is_current) -> None:
+    def compute(gen: int, payload: str, is_current) -> None:
         calls.append(gen)
         if gen == 1:
             raise RuntimeError("boom")
 
     worker = RecomputeWorker(compute, name="test-worker")
     worker.start()
-    worker.request()
+    worker.submit("x")
     _wait_idle(worker)
-    worker.request()
+    worker.submit("x")
     _wait_idle(worker)
     worker.stop()
     assert calls == [1, 2]
@@ -63,21 +69,21 @@ def test_an_exception_does_not_kill_the_worker(caplog) -> None:
 
 
 def test_stop_is_prompt_when_idle() -> None:
-    worker = RecomputeWorker(lambda gen, is_current: None, name="test-worker")
+    worker = RecomputeWorker(lambda gen, payload, is_current: None, name="test-worker")
     worker.start()
     t0 = time.monotonic()
     worker.stop()
     assert time.monotonic() - t0 < 1.0
-    assert not worker._thread.is_alive()
+    assert not worker.alive
 
 
 def test_wait_newer_ends_early_on_a_newer_request_and_times_out_otherwise() -> None:
-    worker = RecomputeWorker(lambda gen, is_current: None, name="test-wait")
-    gen = worker.request()
+    worker = RecomputeWorker(lambda gen, payload, is_current: None, name="test-wait")
+    gen = worker.submit("x")
     t0 = time.monotonic()
     assert worker.wait_newer(gen, 0.05) is True  # nothing newer: waits the whole time
     assert time.monotonic() - t0 >= 0.045
-    threading.Timer(0.02, worker.request).start()
+    threading.Timer(0.02, worker.submit, args=("x",)).start()
     t0 = time.monotonic()
     assert worker.wait_newer(gen, 5.0) is False
     assert time.monotonic() - t0 < 1.0, "a newer request must end the wait at once"

@@ -1,57 +1,28 @@
-"""``emd-lab reproduce``: regenerate the paper's Figs. 4–9 and 13–18 and judge its claims."""
+"""The paper's reproduction written to a folder: figures (HTML, PNG, CSV), tables and the claims
+report ``claims.md`` (``emd-lab reproduce``)."""
 
 from __future__ import annotations
 
-import argparse
 import csv
 import os
 import sys
 import time
 from collections.abc import Sequence
-from typing import Any
 
 import numpy as np
+from tqdm import tqdm
 
+from app.paper.figures import paper_figures, to_plotly, write_png
 from model.claims import Claim, evaluate_claims
 from model.paper import ExperimentPlan, Table, frequency_sweeps, plan, time_comparison
 
 __all__ = [
-    "register",
     "reproduce",
     "write_table",
     "read_table",
     "claims_markdown",
     "conditions_text",
 ]
-
-
-def register(sub: Any) -> None:
-    """Add the ``reproduce`` sub-command to the ``emd-lab`` parser."""
-    p = sub.add_parser(
-        "reproduce",
-        help="regenerate the paper's figures (HTML, PNG, CSV) and a claims report",
-        description="Compute the data of Figs. 4–9 (PEMSS sweeps over R and L_i on the smooth "
-        "highway) and Figs. 13–18 (PEMSS, SAEMSS-A for α = 0 … 1, SAEMSS-B on ISO B, C, D at "
-        "36 and 72 km/h, 3 seeds each); write figNN.html/.png/.csv, runs.csv and claims.md.",
-    )
-    p.add_argument("--out", default="reproduce-out", metavar="DIR", help="output folder")
-    p.add_argument(
-        "--quick",
-        action="store_true",
-        help="coarser sweeps and 6 s records (every condition and seed kept)",
-    )
-    p.set_defaults(handler=_run)
-
-
-def _run(args: argparse.Namespace) -> int:
-    from app.cli import UsageError
-
-    try:
-        os.makedirs(args.out, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"--out {args.out!r}: {exc.strerror}") from None
-    reproduce(args.out, quick=args.quick)
-    return 0
 
 
 def write_table(path: str, table: Table) -> None:
@@ -139,10 +110,6 @@ def reproduce(out_dir: str, quick: bool = False) -> list[Claim]:
 
     Returns the claims, as also written to ``claims.md``.
     """
-    from tqdm import tqdm
-
-    from app.paper_figures import paper_figures, to_plotly, write_png
-
     t0 = time.perf_counter()
     exp = plan(quick)
     n_figs = 12

@@ -1,10 +1,10 @@
 """The viser dashboard server: ``emd-lab serve`` (see :func:`serve`).
 
-Each browser tab gets its own :class:`app.session.ClientSession` (GUI, scene, results, a
-recompute worker and an animation thread), made in ``on_client_connect`` and closed in
-``on_client_disconnect``. Nothing per-tab lives in ``server.gui`` / ``server.scene``. The one
-shared thing is :class:`app.paper_data.PaperData`: the paper's figures and claims, computed
-once in a background thread at start and then read-only.
+Each browser tab gets its own :class:`app.dashboard.session.ClientSession` (GUI, scene,
+results, a recompute worker and an animation thread), made in ``on_client_connect`` and closed
+in ``on_client_disconnect``. Nothing per-tab lives in ``server.gui`` / ``server.scene``. The
+one shared thing is :class:`app.paper.data.PaperData`: the paper's figures and claims,
+computed once in a background thread at start and then read-only.
 """
 
 from __future__ import annotations
@@ -21,8 +21,9 @@ import time
 
 import viser
 
-from app.paper_data import PaperData
-from app.session import ClientSession
+from app.dashboard.session import ClientSession
+from app.paper.data import PaperData
+from model.simulation import warm_up
 
 __all__ = [
     "DashboardServer",
@@ -148,8 +149,6 @@ class DashboardServer:
         self.server.on_client_disconnect(self._on_disconnect)
 
     def _warm_up(self) -> None:
-        from model.simulation import warm_up
-
         t0 = time.perf_counter()
         try:
             warm_up()

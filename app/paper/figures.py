@@ -7,8 +7,11 @@ the interactive figure (HTML, dashboard) and :func:`write_png` a static PNG with
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+import plotly.graph_objects as go
+from numpy.typing import NDArray
 
 from model.paper import CONFIGS, Table
 
@@ -35,11 +38,11 @@ class Trace:
     """One line or bar series (display units)."""
 
     name: str
-    x: np.ndarray
-    y: np.ndarray
+    x: NDArray[Any]
+    y: NDArray[np.float64]
     kind: str = "line"  # "line" or "bar"
-    y_low: np.ndarray | None = None
-    y_high: np.ndarray | None = None
+    y_low: NDArray[np.float64] | None = None
+    y_high: NDArray[np.float64] | None = None
 
 
 @dataclass(frozen=True)
@@ -115,7 +118,7 @@ def _bar_figure(runs: Table, key: str, col: str, y_title: str, scale: float) -> 
     return FigureSpec(key, FIGURE_TITLES[key], "configuration", y_title, tuple(traces), data)
 
 
-def _by_config(table: Table, key: str, x_col: str, y_col: str, **kw) -> FigureSpec:
+def _by_config(table: Table, key: str, x_col: str, y_col: str, **kw: Any) -> FigureSpec:
     traces = []
     for cfg in dict.fromkeys(table["config"].tolist()):
         sel = table["config"] == cfg
@@ -156,10 +159,8 @@ def paper_figures(
     return figs
 
 
-def to_plotly(spec: FigureSpec):
+def to_plotly(spec: FigureSpec) -> go.Figure:
     """The figure as a ``plotly.graph_objects.Figure``."""
-    import plotly.graph_objects as go
-
     fig = go.Figure()
     for t in spec.traces:
         if t.kind == "bar":
@@ -191,7 +192,7 @@ def to_plotly(spec: FigureSpec):
 
 def write_png(spec: FigureSpec, path: str) -> None:
     """Render ``spec`` as a PNG at ``path`` with matplotlib (no browser needed)."""
-    import matplotlib
+    import matplotlib  # here: ~0.5 s to import, only `reproduce` writes PNGs
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

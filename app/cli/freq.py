@@ -1,0 +1,138 @@
+"""``emd-lab freq``: frequency-domain analysis of the passive EMD suspension (paper Section 2)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from app.cli.common import (
+    UsageError,
+    add_command,
+    add_param_options,
+    float_arg,
+    load_scenario_arg,
+    params_from_args,
+    parse_float,
+)
+from model.params import PARAM_DESCRIPTIONS, PARAM_UNITS, SuspensionParams
+from model.road import ROAD_NAMES, RoadSpectrum, road_spectrum
+from model.scenario import PROFILE_ROAD
+from model.spectral import default_display_grid, frequency_panel
+
+__all__ = ["register", "run_freq"]
+
+
+def register(sub: Any) -> None:
+    """Add the ``freq`` sub-command to the ``emd-lab`` parser."""
+    p = add_command(
+        sub,
+        "freq",
+        "frequency-domain analysis of the passive EMD suspension (paper Section 2)",
+        "H1–H3, road and output PSDs (Eq. 10, 11), ride index (ISO 2631-1 W_k) and PSD peaks "
+        "of the passive EMD suspension (PEMSS).",
+    )
+    add_param_options(p)
+    p.add_argument(
+        "--road",
+        metavar="NAME",
+        help=f"road: {', '.join(ROAD_NAMES)} (default smooth-highway: C_sp=4.8e-7, N=2.1)",
+    )
+    p.add_argument(
+        "--csp",
+        type=float_arg("--csp"),
+        metavar="C",
+        help="custom road roughness C_sp of Eq. 11 [m³·(cycles/m)^N], instead of --road",
+    )
+    p.add_argument(
+        "--waviness",
+        type=float_arg("--waviness"),
+        metavar="N",
+        help="custom road waviness N of Eq. 11 (0.5–4, default 2), with --csp",
+    )
+    p.add_argument(
+        "--freq-hz",
+        metavar="F1,F2,...",
+        help="frequencies [Hz] to report H1–H3 at (default 500 log-spaced, 0.1–100 Hz)",
+    )
+    p.set_defaults(handler=run_freq)
+
+
+def _road_from_args(args: argparse.Namespace) -> RoadSpectrum:
+    if args.waviness is not None and args.csp is None:
+        raise UsageError("--waviness needs --csp")
+    try:
+        if args.csp is not None:
+            if args.road is not None:
+                raise UsageError("give either --road or --csp/--waviness, not both")
+            waviness = 2.0 if args.waviness is None else args.waviness
+            return RoadSpectrum(csp=args.csp, waviness=waviness)
+        return road_spectrum(args.road or "smooth-highway")
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def _parse_freq_list(text: str) -> NDArray[np.float64]:
+    values = [parse_float(t, "--freq-hz") for t in text.split(",") if t.strip()]
+    if not values:
+        raise UsageError("--freq-hz needs at least one frequency, e.g. 0.5,1,2")
+    f = np.array(values)
+    if np.any(f <= 0):
+        raise UsageError(f"--freq-hz: frequencies must be > 0 Hz, got {text!r}")
+    return f
+
+
+def run_freq(args: argparse.Namespace) -> int:
+    """Run ``emd-lab freq`` (raises :class:`UsageError` on bad input)."""
+    scenario = load_scenario_arg(args.scenario)
+    params = params_from_args(args.set, args.speed, scenario.params if scenario else None)
+    if scenario is not None and args.road is None and args.csp is None:
+        if scenario.road == PROFILE_ROAD:
+            raise UsageError(
+                f"--scenario {args.scenario!r} uses a measured road profile, which has no PSD: "
+                "give --road or --csp for the frequency domain"
+            )
+        args.road = scenario.road
+    road = _road_from_args(args)
+    freq_hz = default_display_grid() if args.freq_hz is None else _parse_freq_list(args.freq_hz)
+    try:
+        panel = frequency_panel(params, road, freq_hz=freq_hz)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    resp = panel.response
+    if args.json:
+        out: dict[str, Any] = {
+            "ride_index_m_s2": panel.ride_index_m_s2,
+            "max_psd_suspension_travel": panel.max_psd_suspension_travel,
+            "max_psd_tyre_deflection": panel.max_psd_tyre_deflection,
+            "freq_hz": resp.freq_hz.tolist(),
+        }
+        for key, h in (("H1", resp.h1), ("H2", resp.h2), ("H3", resp.h3)):
+            out[key] = {"mag": np.abs(h).tolist(), "phase_deg": np.degrees(np.angle(h)).tolist()}
+        print(json.dumps(out, allow_nan=False))
+        return 0
+    defaults = SuspensionParams().as_dict()
+    changed = {k: v for k, v in params.as_dict().items() if v != defaults[k]}
+    lines = [
+        "Passive EMD suspension (PEMSS), frequency domain",
+        f"  road            {road.name} (C_sp = {road.csp:.4g}, N = {road.waviness:g})",
+        f"  speed           {params.speed:g} m/s ({params.speed * 3.6:g} km/h)",
+        f"  R, L_i          {params.R:g} Ω, {params.Li * 1e3:g} mH",
+    ]
+    for k, v in changed.items():
+        if k not in ("speed", "R", "Li"):
+            lines.append(f"  {k:<15} {v:g} {PARAM_UNITS[k]}   ({PARAM_DESCRIPTIONS[k]})")
+    lines += [
+        f"  ride index RI   {panel.ride_index_m_s2:.4g} m/s² (ISO 2631-1 W_k, 0.5–80 Hz)",
+        f"  max G_Zsu       {panel.max_psd_suspension_travel:.4g} m²/(rad/s) "
+        f"at {panel.peak_freq_suspension_travel_hz:.3g} Hz",
+        f"  max G_Zug       {panel.max_psd_tyre_deflection:.4g} m²/(rad/s) "
+        f"at {panel.peak_freq_tyre_deflection_hz:.3g} Hz",
+        f"  H1–H3           {resp.freq_hz.size} frequencies, "
+        f"{resp.freq_hz[0]:g}–{resp.freq_hz[-1]:g} Hz (use --json for the values)",
+    ]
+    print("\n".join(lines))
+    return 0

@@ -1,0 +1,160 @@
+"""``emd-lab sim``: time-domain simulation of the semi-active EMD suspension (paper Section 3)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+from typing import Any
+
+from app.cli.common import (
+    UsageError,
+    add_command,
+    add_param_options,
+    float_arg,
+    load_scenario_arg,
+    params_from_args,
+)
+from model.controllers import CONTROLLER_LABELS, CONTROLLER_NAMES
+from model.road import ROAD_NAMES
+from model.road_profile import RoadProfileError, load_profile_csv
+from model.scenario import DEFAULT_DURATION_S, PROFILE_ROAD, SYNTHESISED_SETTLE_S, Scenario
+from model.sim_metrics import SimulationMetrics
+from model.simulation import SimulationResult
+from model.timeseries import OUT_COLUMNS, write_time_series
+
+__all__ = ["register", "run_sim", "scenario_from_args"]
+
+
+def register(sub: Any) -> None:
+    """Add the ``sim`` sub-command to the ``emd-lab`` parser."""
+    p = add_command(
+        sub,
+        "sim",
+        "time-domain simulation of the semi-active EMD suspension (paper Section 3)",
+        "Simulate the modified EMD suspension (series spring k_a, EMD mass, regenerating "
+        "circuit with capacitor) over a road profile and report RI, MST, MTD, the final "
+        "capacitor voltage and the energy balance.",
+    )
+    p.add_argument(
+        "--controller",
+        default=None,
+        metavar="NAME",
+        help="resistance law: "
+        + ", ".join(f"{n} = {CONTROLLER_LABELS[n]}" for n in CONTROLLER_NAMES)
+        + " (default passive, or the scenario's)",
+    )
+    add_param_options(p)
+    p.add_argument(
+        "--road",
+        default=None,
+        metavar="NAME|PATH.csv",
+        help=f"road: {', '.join(ROAD_NAMES)} (ISO 8608 synthesis) or a CSV file with header "
+        "distance_m,elevation_m or time_s,elevation_m (default C, or the scenario's)",
+    )
+    p.add_argument(
+        "--duration",
+        type=float_arg("--duration"),
+        metavar="S",
+        help=f"simulated time [s] (default {DEFAULT_DURATION_S:g}, or the CSV's length)",
+    )
+    p.add_argument(
+        "--seed", type=int, default=None, help="seed of the synthesised road (default 0)"
+    )
+    p.add_argument(
+        "--settle",
+        type=float_arg("--settle"),
+        default=None,
+        metavar="S",
+        help="settling time excluded from RI, MST, MTD [s] (default "
+        f"{SYNTHESISED_SETTLE_S:g} on a synthesised road, 0 on a CSV road)",
+    )
+    p.add_argument(
+        "--out",
+        metavar="PATH.csv",
+        help="write the time series as CSV: " + ", ".join(OUT_COLUMNS),
+    )
+    p.set_defaults(handler=run_sim)
+
+
+def _is_csv(road: str) -> bool:
+    return road.lower().endswith(".csv") or os.path.sep in road
+
+
+def scenario_from_args(args: argparse.Namespace) -> Scenario:
+    """The run ``emd-lab sim`` describes: the ``--scenario`` (or the defaults), overridden by
+    the options given.
+
+    Raises
+    ------
+    UsageError
+        For any bad value, with the message of the check that failed.
+    """
+    base = load_scenario_arg(args.scenario) or Scenario()
+    changes: dict[str, Any] = {"params": params_from_args(args.set, args.speed, base.params)}
+    if args.controller is not None:
+        changes["controller"] = args.controller.strip().lower()
+    if args.seed is not None:
+        if args.seed < 0:
+            raise UsageError(f"--seed = {args.seed} is out of range: allowed ≥ 0")
+        changes["seed"] = args.seed
+    try:
+        if args.road is not None and _is_csv(args.road):
+            profile = load_profile_csv(args.road)
+            changes.update(road=PROFILE_ROAD, profile=profile)
+            if args.duration is None:
+                changes["duration_s"] = profile.max_duration_s(changes["params"].speed)
+        elif args.road is not None:
+            changes.update(road=args.road, profile=None)
+        if args.duration is not None:
+            changes["duration_s"] = args.duration
+        if args.settle is not None:
+            changes["settle_s"] = args.settle
+        return base.replace(**changes)
+    except (RoadProfileError, ValueError) as exc:
+        raise UsageError(str(exc)) from None
+
+
+def run_sim(args: argparse.Namespace) -> int:
+    """Run ``emd-lab sim`` (raises :class:`UsageError` on bad input)."""
+    scenario = scenario_from_args(args)
+    try:
+        result = scenario.simulate()
+        metrics = scenario.metrics(result)
+    except (ValueError, FloatingPointError) as exc:
+        raise UsageError(str(exc)) from None
+    if args.out:
+        try:
+            write_time_series(args.out, result)
+        except OSError as exc:
+            raise UsageError(f"--out {args.out!r}: {exc.strerror}") from None
+    if args.json:
+        print(json.dumps(metrics.as_dict(), allow_nan=False))
+    else:
+        print(_report(scenario, result, metrics, args.out))
+    return 0
+
+
+def _report(
+    scenario: Scenario, result: SimulationResult, m: SimulationMetrics, out: str | None
+) -> str:
+    speed = scenario.params.speed
+    lines = [
+        f"{CONTROLLER_LABELS[scenario.controller]}, modified EMD suspension, time domain",
+        f"  road                  {scenario.road_profile().name}",
+        f"  speed                 {speed:g} m/s ({speed * 3.6:g} km/h)",
+        f"  duration, step        {m.duration_s:g} s, {result.time_step_s:g} s "
+        f"(metrics after {m.settle_s:g} s)",
+        f"  ride index RI         {m.ride_index_m_s2:.4g} m/s² (ISO 2631-1 W_k)",
+        f"  max susp. travel MST  {m.max_suspension_travel_m * 1e3:.4g} mm",
+        f"  max tyre defl. MTD    {m.max_tyre_deflection_m * 1e3:.4g} mm",
+        f"  capacitor voltage     {m.capacitor_voltage_final_v:.4g} V (final)",
+        f"  energy in (Φ·i·v)     {m.energy_mechanical_in_j:.4g} J",
+        f"  stored in capacitor   {m.energy_capacitor_j:.4g} J",
+        f"  dissipated in R       {m.energy_resistor_j:.4g} J",
+        f"  friction c_e          {m.energy_friction_j:.4g} J",
+        f"  energy balance error  {m.energy_balance_error:.2e} (relative)",
+    ]
+    if out:
+        lines.append(f"  time series written   {out}")
+    return "\n".join(lines)

@@ -1,0 +1,318 @@
+"""The dashboard's computations for one scenario: model calls, caching, data reduction.
+
+No GUI here. The session hands a :class:`model.scenario.Scenario` to :func:`compute_frequency`
+(fast, ~3 ms) and :func:`compute_time` (the three strategies, ~30–60 ms). Results are reduced to
+what the page shows — decimated traces for the E(t) plot and the animation, Welch PSDs,
+metrics — so a session keeps kilobytes, not the full-rate records. Every result carries a
+content key: equal keys, equal content, so the session resends a figure only when its key
+changes. Everything is SI; conversion for display happens in ``figures.py`` and
+``controls.py``.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from collections import OrderedDict
+from collections.abc import Callable, Hashable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from model.controllers import CONTROLLER_NAMES, IGNORED_PARAMS
+from model.params import SuspensionParams
+from model.road import road_spectrum
+from model.road_profile import RoadProfile
+from model.scenario import DEFAULT_DURATION_S, PROFILE_ROAD, Scenario, ScenarioError
+from model.sim_metrics import SimulationMetrics, WelchPsds, welch_psds
+from model.simulation import SimulationResult
+from model.spectral import FrequencyPanel, frequency_panel
+
+__all__ = [
+    "ANIMATION_RATE_HZ",
+    "DISPLAY_FREQ_HZ",
+    "MIN_PROFILE_S",
+    "dashboard_scenario",
+    "FrequencyOutputs",
+    "ControllerRun",
+    "TimeOutputs",
+    "TimeCache",
+    "compute_frequency",
+    "compute_time",
+]
+
+DISPLAY_FREQ_HZ = np.logspace(-1.0, 2.0, 241)
+"""Frequency grid of the Bode and analytic PSD plots, 0.1–100 Hz, 80 points per decade [Hz].
+
+Plenty for the smooth responses, and half the default 500: every plotted point is an SVG path
+vertex the browser has to lay out and rasterise (in software in headless Chromium)."""
+ANIMATION_RATE_HZ = 200.0
+"""Sample rate of the reduced traces kept for the animation and the E(t) plot [Hz]."""
+MIN_PROFILE_S = 1.0
+"""Shortest usable record after the settling time: an uploaded road must cover it [s]."""
+
+# Parameters the passive frequency-domain model (H1–H3, MODEL.md §2) does not use.
+_NOT_PASSIVE_FREQ = frozenset({"ka", "c_cap", "R_min", "R_max", "R_c", "alpha", "speed"})
+
+
+def dashboard_scenario(
+    params: SuspensionParams,
+    controller: str,
+    road: str,
+    seed: int,
+    profile: RoadProfile | None = None,
+) -> Scenario:
+    """The run the dashboard shows: :data:`DEFAULT_DURATION_S` [s], or less on a short profile.
+
+    Raises
+    ------
+    ScenarioError
+        For bad entries, or an uploaded road covering less than :data:`MIN_PROFILE_S` at the
+        speed (the message says how to fix it).
+    """
+    if road != PROFILE_ROAD:
+        return Scenario(params, controller, road, seed, DEFAULT_DURATION_S)
+    if profile is None:
+        raise ScenarioError("no road CSV uploaded yet: use “Upload road CSV” first")
+    available = profile.max_duration_s(params.speed)
+    if available < MIN_PROFILE_S:
+        raise ScenarioError(
+            f"the uploaded road covers only {available:.3g} s at {params.speed * 3.6:.4g} km/h; "
+            f"at least {MIN_PROFILE_S:g} s is needed (a longer file or a lower speed)"
+        )
+    duration = min(DEFAULT_DURATION_S, math.floor(available * 1000.0) / 1000.0)
+    return Scenario(params, controller, PROFILE_ROAD, seed, duration, profile=profile)
+
+
+def _road_key(scenario: Scenario) -> Hashable:
+    """Identifies the road input (content and speed)."""
+    road = (
+        scenario.profile.digest if scenario.profile is not None else (scenario.road, scenario.seed)
+    )
+    return (road, scenario.params.speed, scenario.duration_s)
+
+
+def _run_key(scenario: Scenario, controller: str) -> Hashable:
+    ignored = IGNORED_PARAMS[controller]
+    values = tuple((k, v) for k, v in scenario.params.as_dict().items() if k not in ignored)
+    return (controller, values, _road_key(scenario), scenario.settle)
+
+
+@dataclass(frozen=True)
+class FrequencyOutputs:
+    """Frequency-domain results of the passive model (paper Section 2).
+
+    Attributes
+    ----------
+    panel : FrequencyPanel
+        H1–H3 on 0.1–100 Hz and, for a named road, the PSDs of Eq. 10 and RI.
+    has_road_psd : bool
+        False for an uploaded road: it has no analytic PSD; the PSD fields of ``panel`` then
+        belong to the smooth highway and must not be shown.
+    bode_key, psd_key : Hashable
+        Content keys of H1–H3 and of the analytic PSDs.
+    """
+
+    panel: FrequencyPanel
+    has_road_psd: bool
+    bode_key: Hashable
+    psd_key: Hashable
+
+
+def compute_frequency(scenario: Scenario) -> FrequencyOutputs:
+    """H1–H3, the analytic PSDs and RI of the passive model (~3 ms).
+
+    Raises
+    ------
+    ValueError
+        If the model overflows for these parameters.
+    """
+    has_psd = scenario.road != PROFILE_ROAD
+    spectrum = road_spectrum(scenario.road if has_psd else "smooth-highway")
+    panel = frequency_panel(scenario.params, spectrum, freq_hz=DISPLAY_FREQ_HZ)
+    params = scenario.params.as_dict()
+    bode_key = tuple((k, v) for k, v in params.items() if k not in _NOT_PASSIVE_FREQ)
+    psd_key = (bode_key, scenario.road, scenario.params.speed) if has_psd else ("no PSD",)
+    return FrequencyOutputs(panel, has_psd, bode_key, psd_key)
+
+
+@dataclass(frozen=True)
+class ControllerRun:
+    """One simulation, reduced to what the dashboard shows.
+
+    Attributes
+    ----------
+    controller : str
+    metrics : SimulationMetrics
+    welch : WelchPsds
+        Welch PSDs per Hz after the settling time.
+    time_s : ndarray
+        Reduced time grid at :data:`ANIMATION_RATE_HZ` [s]: every n-th integration step and
+        the final one (the last interval may be shorter).
+    zg_m, zs_m, zemd_m, zu_m : ndarray
+        Displacements on ``time_s`` [m].
+    body_acc_m_s2 : ndarray
+        Body acceleration on ``time_s`` [m/s²].
+    current_a, capacitor_v : ndarray
+        Coil current [A] and capacitor voltage E [V] on ``time_s``.
+    resistance_ohm : ndarray
+        Circuit resistance set by the controller on ``time_s`` [Ω].
+    power_w : ndarray
+        Mean mechanical power into the circuit over each reduced step [W].
+    """
+
+    controller: str
+    metrics: SimulationMetrics
+    welch: WelchPsds
+    time_s: NDArray[np.float64]
+    zg_m: NDArray[np.float64]
+    zs_m: NDArray[np.float64]
+    zemd_m: NDArray[np.float64]
+    zu_m: NDArray[np.float64]
+    body_acc_m_s2: NDArray[np.float64]
+    current_a: NDArray[np.float64]
+    capacitor_v: NDArray[np.float64]
+    resistance_ohm: NDArray[np.float64]
+    power_w: NDArray[np.float64]
+
+
+def _reduce(result: SimulationResult, scenario: Scenario) -> ControllerRun:
+    stride = max(round(1.0 / (ANIMATION_RATE_HZ * result.time_step_s)), 1)
+    n = result.time_s.size
+    sl = np.arange(0, n, stride)
+    if sl[-1] != n - 1:  # keep the final state (final E of the metrics)
+        sl = np.append(sl, n - 1)
+    t = result.time_s[sl]
+    w = result.energy_mechanical_in_j[sl]
+    power = np.empty_like(w)
+    power[1:] = np.diff(w) / np.maximum(np.diff(t), 1e-12)
+    power[0] = power[1] if power.size > 1 else 0.0
+    return ControllerRun(
+        controller=result.controller,
+        metrics=scenario.metrics(result),
+        welch=welch_psds(result, settle_s=scenario.settle),
+        time_s=t,
+        zg_m=result.zg_m[sl],
+        zs_m=result.zs_m[sl],
+        zemd_m=result.zemd_m[sl],
+        zu_m=result.zu_m[sl],
+        body_acc_m_s2=result.body_acc_m_s2[sl],
+        current_a=result.current_a[sl],
+        capacitor_v=result.capacitor_v[sl],
+        resistance_ohm=result.resistance_ohm[sl],
+        power_w=power,
+    )
+
+
+@dataclass(frozen=True)
+class TimeOutputs:
+    """Time-domain results of the three strategies on one road (paper Section 3).
+
+    Attributes
+    ----------
+    runs : dict
+        ``CONTROLLER_NAMES`` → :class:`ControllerRun`.
+    selected : str
+        The strategy shown in the animation and the Welch PSDs.
+    duration_s, speed_m_s : float
+    road_label : str
+    key : Hashable
+        Content key: the selected strategy and every run's inputs.
+    road_key : Hashable
+        Content key of the road input (profile and speed).
+    """
+
+    runs: dict[str, ControllerRun]
+    selected: str
+    duration_s: float
+    speed_m_s: float
+    road_label: str
+    key: Hashable
+    road_key: Hashable
+
+    @property
+    def run(self) -> ControllerRun:
+        """The selected strategy's run."""
+        return self.runs[self.selected]
+
+
+class TimeCache:
+    """A small LRU cache of reduced runs (thread-safe), one per browser session.
+
+    A slider that one strategy ignores (α for the PEMSS, …) re-simulates only the strategies
+    it affects.
+    """
+
+    def __init__(self, max_runs: int = 9) -> None:
+        self._runs: OrderedDict[Hashable, ControllerRun] = OrderedDict()
+        self._max_runs = max_runs
+        self._lock = threading.Lock()
+
+    def run(self, key: Hashable) -> ControllerRun | None:
+        """The cached run for ``key``, or None."""
+        with self._lock:
+            run = self._runs.get(key)
+            if run is not None:
+                self._runs.move_to_end(key)
+            return run
+
+    def put_run(self, key: Hashable, run: ControllerRun) -> None:
+        """Store ``run`` under ``key``."""
+        with self._lock:
+            self._runs[key] = run
+            self._runs.move_to_end(key)
+            while len(self._runs) > self._max_runs:
+                self._runs.popitem(last=False)
+
+    def clear(self) -> None:
+        """Drop everything (on disconnect)."""
+        with self._lock:
+            self._runs.clear()
+
+
+def compute_time(
+    scenario: Scenario,
+    cache: TimeCache | None = None,
+    is_current: Callable[[], bool] = lambda: True,
+) -> TimeOutputs | None:
+    """Simulate the three strategies on the scenario's road (cached by the inputs they use).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Its ``controller`` is the selected (animated) strategy.
+    cache : TimeCache, optional
+    is_current : callable, optional
+        Returns False once newer inputs are waiting; the computation then stops early and
+        returns None (its result would be stale).
+
+    Raises
+    ------
+    ValueError, FloatingPointError
+        For parameters too stiff to simulate, or a simulation that diverges.
+    """
+    cache = cache or TimeCache()
+    runs: dict[str, ControllerRun] = {}
+    keys: dict[str, Hashable] = {}
+    # The selected strategy first: it drives the animation and the Welch plot.
+    order = (scenario.controller, *(n for n in CONTROLLER_NAMES if n != scenario.controller))
+    for name in order:
+        keys[name] = _run_key(scenario, name)
+        run = cache.run(keys[name])
+        if run is None:
+            if not is_current():
+                return None
+            strategy = scenario.replace(controller=name)
+            run = _reduce(strategy.simulate(), strategy)
+            cache.put_run(keys[name], run)
+        runs[name] = run
+    return TimeOutputs(
+        runs={n: runs[n] for n in CONTROLLER_NAMES},
+        selected=scenario.controller,
+        duration_s=scenario.duration_s,
+        speed_m_s=scenario.params.speed,
+        road_label=scenario.road_profile().name,
+        key=(scenario.controller, *(keys[n] for n in CONTROLLER_NAMES)),
+        road_key=_road_key(scenario),
+    )

@@ -1,0 +1,434 @@
+"""Per-browser state of the dashboard: one tab's controls, views, scene, worker and animator.
+
+The data path runs one way: a control event → :func:`controls.read_scenario` (cheap, in the
+callback) → a :class:`model.scenario.Scenario` handed to the tab's :class:`RecomputeWorker`
+→ :mod:`pipeline` (model calls) → results → :meth:`ClientSession._show_results`, the one place
+the plots are sent. The worker never reads a GUI handle; the animator only calls
+:meth:`ClientSession._draw_frame`. What is on screen is tracked by the content keys of the
+results (:class:`ShownKeys`): a figure is sent only when its key changes.
+
+The fast frequency-domain figures land first, the time-domain ones no sooner than
+:data:`ClientSession.FREQUENCY_FIRST_S` after them, so that the browser paints those first
+(arriving together, it would draw all of them in one task). Both are flushed at once instead
+of waiting for viser's 1/60 s message window. The animation is held from a control event
+until its plots are sent (see :mod:`app.dashboard.animator`). Both threads stop on disconnect.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import math
+import threading
+import time
+from collections.abc import Callable, Hashable, Iterator
+from typing import Any
+
+import viser
+from viser import Icon
+
+from app.dashboard.animator import Animator
+from app.dashboard.controls import (
+    RATE_OPTIONS,
+    ROAD_OPTIONS,
+    InputError,
+    build_controls,
+    label_of,
+    read_scenario,
+    set_controls,
+    set_parameters,
+    set_value,
+)
+from app.dashboard.figures import bode_figure, metrics_markdown, psd_figure, voltage_figure
+from app.dashboard.files import (
+    SCENARIO_FILE_NAME,
+    describe_profile,
+    read_road_upload,
+    read_scenario_upload,
+    scenario_file,
+    series_file,
+)
+from app.dashboard.geometry import frame_at
+from app.dashboard.layout import build_views, configure_page
+from app.dashboard.paper_tab import PaperTab
+from app.dashboard.pipeline import (
+    FrequencyOutputs,
+    TimeCache,
+    TimeOutputs,
+    compute_frequency,
+    compute_time,
+)
+from app.dashboard.scene import QuarterCarScene
+from app.dashboard.worker import RecomputeWorker
+from app.paper.data import PaperData
+from model.params import SuspensionParams
+from model.road_profile import RoadProfile, RoadProfileError
+from model.scenario import PROFILE_ROAD, Scenario, ScenarioError
+
+__all__ = ["ClientSession", "ShownKeys"]
+
+log = logging.getLogger("emd_lab.dashboard")
+
+Request = Scenario | InputError
+"""What the worker computes: a scenario, or why the controls give none (shown in order)."""
+
+_PROFILE_LABEL = label_of(ROAD_OPTIONS, PROFILE_ROAD)
+
+
+class ShownKeys:
+    """Content keys of what one tab shows, by element name."""
+
+    def __init__(self) -> None:
+        self._keys: dict[str, Hashable] = {}
+
+    def changed(self, name: str, key: Hashable) -> bool:
+        """Record ``key`` for ``name``; True if it differs from the one shown before."""
+        if name in self._keys and self._keys[name] == key:
+            return False
+        self._keys[name] = key
+        return True
+
+
+class ClientSession:
+    """Everything one browser tab owns: its controls, views, scene, results and threads.
+
+    Parameters
+    ----------
+    client : viser.ClientHandle
+        The tab; its ``client.gui`` and ``client.scene`` are private to it.
+    paper : PaperData, optional
+        The server's shared paper data (the "Paper" tab); without it the tab says so.
+    """
+
+    FREQUENCY_FIRST_S = 0.08
+    """The time-domain figures are sent no sooner than this after the frequency-domain ones
+    [s]: arriving together, the browser would draw all of them in one task and paint the
+    frequency-domain plots only at its end (~30–60 ms later with software rendering)."""
+
+    def __init__(self, client: viser.ClientHandle, paper: PaperData | None = None) -> None:
+        self.client = client
+        self.client_id = client.client_id
+        self._view_lock = threading.RLock()
+        self._request_lock = threading.Lock()
+        self._profile: RoadProfile | None = None
+        self._cache = TimeCache()
+        self._freq: FrequencyOutputs | None = None
+        self._time: TimeOutputs | None = None
+        self._time_gen = 0
+        self._shown = ShownKeys()
+        self._closed = False
+        self._applying = threading.local()  # set while this thread sets many controls at once
+        self.last_error: str | None = None
+        self.timings_ms: dict[str, float] = {}
+        client.camera.position = (1.05, -2.2, 1.1)
+        client.camera.look_at = (0.0, 0.0, 0.6)
+        configure_page(client.gui)
+        self.controls = build_controls(client.gui)
+        self.views = build_views(client.gui)
+        self.scene = QuarterCarScene(client.scene)
+        self.worker: RecomputeWorker[Request] = RecomputeWorker(
+            self._recompute, name=f"recompute-{self.client_id}"
+        )
+        self.animator = Animator(self._draw_frame, name=f"animate-{self.client_id}")
+        self.animator.set_rate(RATE_OPTIONS[self.controls.rate.value])
+        v = self.views
+        self.paper_tab = PaperTab(
+            v.paper_status, v.paper_buttons, v.paper_note, v.paper_plot, v.paper_claims,
+            paper, apply=self._apply_scenario,
+            report=lambda message: self._show_error(message, notify=True),
+        )  # fmt: skip
+        self._connect_callbacks()
+        self.worker.start()
+        self.animator.start()
+        self.request_recompute()
+
+    # ----------------------------------------------------------------- callbacks (cheap only)
+    def _connect_callbacks(self) -> None:
+        c = self.controls
+
+        def recompute(_event: Any) -> None:
+            if not getattr(self._applying, "active", False):  # else one request at the end
+                self.request_recompute()
+
+        def r_range(_event: Any) -> None:
+            c.follow_r_range()
+            recompute(_event)
+
+        for name, handle in c.numeric().items():
+            handle.on_update(r_range if name in ("R_min", "R_max") else recompute)
+        for choice in (c.strategy, c.road, c.seed):
+            choice.on_update(recompute)
+        c.upload.on_upload(self._on_road_upload)
+        c.reset.on_click(self._on_reset)
+        c.download.on_click(self._on_download)
+        c.series_download.on_click(self._on_series_download)
+        c.scenario_upload.on_upload(self._on_scenario_upload)
+        c.play.on_click(lambda _e: self._set_playing(not self.animator.playing))
+        c.rate.on_update(lambda _e: self.animator.set_rate(RATE_OPTIONS[c.rate.value]))
+        c.time.on_update(self._on_scrub)
+        c.exaggeration.on_update(self._on_exaggeration)
+
+    def request_recompute(self) -> None:
+        """Read the controls into a scenario and hand it to the worker; hold the animation
+        until its plots are sent. Cheap: never computes."""
+        with self._request_lock:  # reads and requests in one order: the newest read wins
+            try:
+                request: Request = read_scenario(self.controls, self._profile)
+            except InputError as exc:
+                request = exc
+            self.animator.hold()
+            self.worker.submit(request)
+
+    def _set_playing(self, playing: bool) -> None:
+        self.animator.set_playing(playing)
+        self.controls.play.label = "Pause" if playing else "Play"
+        self.controls.play.icon = Icon.PLAYER_PAUSE if playing else Icon.PLAYER_PLAY
+
+    def _on_scrub(self, event: viser.GuiEvent[Any]) -> None:
+        if event.client is None:  # the animator moving the slider, not the user
+            return
+        self.animator.seek(float(self.controls.time.value))
+        self.controls.play.label = "Play"
+        self.controls.play.icon = Icon.PLAYER_PLAY
+
+    def _on_exaggeration(self, _event: Any) -> None:
+        value = float(self.controls.exaggeration.value)
+        if math.isfinite(value) and 1.0 <= value <= 50.0:
+            with self._view_lock:
+                self.scene.set_exaggeration(value)
+            self.animator.redraw()
+
+    @contextlib.contextmanager
+    def _setting_controls(self) -> Iterator[None]:
+        """Set several controls in this block; one recompute follows instead of one each."""
+        self._applying.active = True
+        try:
+            yield
+        finally:
+            self._applying.active = False
+        self.request_recompute()
+
+    def _on_reset(self, _event: Any) -> None:
+        """Every parameter back to the paper's values (strategy and road stay)."""
+        with self._setting_controls():
+            set_parameters(self.controls, SuspensionParams())
+
+    def _apply_scenario(self, scenario: Scenario) -> None:
+        """Set every model control from ``scenario`` and recompute once (reset, a loaded
+        scenario, a paper figure).
+
+        Raises
+        ------
+        InputError
+            If a value does not fit its control; nothing is changed then.
+        """
+        with self._setting_controls():
+            set_controls(self.controls, scenario)  # checks before it sets
+            if scenario.profile is not None:
+                self._profile = scenario.profile
+
+    # ------------------------------------------------------------------ files
+    def _on_road_upload(self, _event: Any) -> None:
+        uploaded = self.controls.upload.value
+        name = uploaded.name or "uploaded CSV"
+        try:
+            profile = read_road_upload(bytes(uploaded.content), name)
+        except RoadProfileError as exc:
+            self._show_error(f"Road CSV rejected — {exc}", self.worker.generation, notify=True)
+            return
+        self._profile = profile
+        self.controls.road_info.content = describe_profile(profile, "")
+        if self.controls.road.value != _PROFILE_LABEL:
+            set_value(self.controls.road, _PROFILE_LABEL)  # triggers the recompute
+        else:
+            self.request_recompute()
+
+    def _on_download(self, _event: Any) -> None:
+        """Send this tab's scenario as JSON (``emd-lab sim --scenario FILE`` reruns it)."""
+        try:
+            scenario = read_scenario(self.controls, self._profile)
+        except InputError as exc:
+            self._show_error(f"cannot write the scenario — {exc}", self.worker.generation)
+            return
+        self.client.send_file_download(
+            SCENARIO_FILE_NAME, scenario_file(scenario), save_immediately=True
+        )
+
+    def _on_series_download(self, _event: Any) -> None:
+        """Send the animated strategy's time series (the run on screen) as CSV."""
+        with self._view_lock:
+            result = self._time
+        if result is None:
+            self._show_error("no time-domain result yet: wait for “up to date”", notify=True)
+            return
+        name, data = series_file(result.run)
+        self.client.send_file_download(name, data, save_immediately=True)
+
+    def _on_scenario_upload(self, _event: Any) -> None:
+        """Load a scenario JSON: validate it completely, then set every control."""
+        uploaded = self.controls.scenario_upload.value
+        name = uploaded.name or "scenario"
+        try:
+            scenario, shown = read_scenario_upload(bytes(uploaded.content))
+            self._apply_scenario(scenario)
+        except (ScenarioError, InputError) as exc:
+            message = f"Scenario {name} rejected — {exc}"
+            self.controls.scenario_info.content = f"**⚠ {message}.** Nothing was changed."
+            self._show_error(message, self.worker.generation, notify=True)
+            return
+        notes = []
+        if scenario.profile is not None:
+            self.controls.road_info.content = describe_profile(scenario.profile, f" from {name}")
+            notes.append(f"its road profile {scenario.profile.name}")
+        if abs(scenario.duration_s - shown.duration_s) > 1e-9 or scenario.settle != shown.settle:
+            notes.append(
+                f"the dashboard simulates {shown.duration_s:g} s with metrics after "
+                f"{shown.settle:g} s (the file's {scenario.duration_s:g} s / "
+                f"{scenario.settle:g} s apply to `emd-lab sim --scenario`)"
+            )
+        extra = f" — {'; '.join(notes)}" if notes else ""
+        self.controls.scenario_info.content = f"Loaded scenario **{name}**{extra}."
+
+    # ------------------------------------------------------------------ the recompute path
+    def _recompute(self, gen: int, request: Request, is_current: Callable[[], bool]) -> None:
+        """The one recompute path (runs on the worker thread only)."""
+        if self._closed:
+            return
+        try:
+            if isinstance(request, InputError):
+                self._show_error(str(request), gen)
+            else:
+                self._compute_and_show(gen, request, is_current)
+        except Exception as exc:  # a bug: tell the page, keep the state, log the traceback
+            self._show_error(f"internal error ({type(exc).__name__}: {exc})", gen)
+            raise
+        finally:
+            with self._request_lock:
+                if is_current():  # every plot of the newest request is sent: resume
+                    self.animator.release()
+
+    def _compute_and_show(
+        self, gen: int, scenario: Scenario, is_current: Callable[[], bool]
+    ) -> None:
+        t0 = time.perf_counter()
+        try:
+            freq = compute_frequency(scenario)
+        except (ValueError, ArithmeticError) as exc:
+            self._show_error(f"the frequency-domain model failed: {exc}", gen)
+            return
+        t1 = time.perf_counter()
+        with self._view_lock:
+            self._freq = freq
+            self._show_results(gen, time_domain=False)
+        self.client.flush()  # send now, not at the end of viser's 1/60 s message window
+        sent = time.monotonic()
+        self.timings_ms["frequency"] = 1e3 * (t1 - t0)
+        if not is_current():
+            return
+        t2 = time.perf_counter()
+        try:
+            result = compute_time(scenario, self._cache, is_current)
+        except (ValueError, ArithmeticError) as exc:
+            self._show_error(f"the time-domain simulation failed: {exc}", gen, time_only=True)
+            return
+        if result is None or not is_current():
+            return
+        t3 = time.perf_counter()
+        gap = self.FREQUENCY_FIRST_S - (time.monotonic() - sent)
+        if gap > 0 and not self.worker.wait_newer(gen, gap):
+            return
+        with self._view_lock:
+            self._time = result
+            self._show_results(gen, time_domain=True)
+        self.animator.redraw()
+        self.client.flush()
+        self.timings_ms["time"] = 1e3 * (t3 - t2)
+        self._show_ok(gen)
+
+    def _show_results(self, gen: int, time_domain: bool) -> None:
+        """Send every view whose content key changed: the one place the plots are sent.
+
+        ``time_domain``: a new time-domain result landed (else only the frequency domain).
+        Call with the view lock held.
+        """
+        freq, result = self._freq, self._time
+        v = self.views
+        if freq is not None and self._shown.changed("bode", freq.bode_key):
+            v.bode.figure = bode_figure(freq, gen)
+        psd_key = (freq.psd_key if freq else None, result.key if result else None)
+        if self._shown.changed("psd", psd_key):
+            v.psd.figure = psd_figure(freq, result, gen)
+        if not time_domain or result is None:
+            return
+        if self._shown.changed("run", result.key):
+            self._time_gen = gen
+            exaggeration = float(self.controls.exaggeration.value)
+            self.scene.set_run(result.run, result.speed_m_s, exaggeration, result.road_key)
+            if abs(self.controls.time.max - result.duration_s) > 1e-9:
+                self.controls.time.max = result.duration_s
+            self._show_voltage(min(self.animator.time_s, result.duration_s))
+        markdown = metrics_markdown(freq, result)
+        if self._shown.changed("metrics", markdown):
+            v.metrics.content = markdown
+
+    def _show_voltage(self, cursor_s: float) -> None:
+        """Send E(t) with its cursor at ``cursor_s`` [s] if either changed (view lock held)."""
+        result = self._time
+        if result is not None and self._shown.changed("voltage", (result.key, round(cursor_s, 2))):
+            self.views.voltage.figure = voltage_figure(result, cursor_s, self._time_gen)
+
+    def _draw_frame(self, time_s: float, readout: bool, follow: bool) -> float | None:
+        """Draw the animation at ``time_s`` [s] (wrapped into the run); returns the time used.
+
+        The animator's callback. ``follow`` also moves the time slider and the E(t) cursor.
+        """
+        with self._view_lock:
+            result = self._time
+            if result is None or self._closed:
+                return None
+            t = time_s % result.duration_s if result.duration_s > 0 else 0.0
+            frame = frame_at(result.run, result.speed_m_s, t)
+            with self.client.atomic():
+                self.scene.show(frame, readout=readout)
+            if follow:
+                set_value(self.controls.time, round(t, 2))
+                self._show_voltage(t)
+            return t
+
+    # ------------------------------------------------------------------------ messages
+    def _show_error(
+        self, message: str, gen: int | None = None, notify: bool = False, time_only: bool = False
+    ) -> None:
+        self.last_error = message
+        kept = ""
+        if time_only and self._time is not None:
+            kept = " The time-domain plots keep the last valid result."
+        elif self._time or self._freq:
+            kept = " The plots keep the last valid state."
+        stamp = "" if gen is None else f" (update {gen})"
+        self.controls.status.content = f"**⚠ {message}**{kept}{stamp}"
+        if notify:
+            self.client.add_notification(
+                "Input rejected", message, color="red", auto_close_seconds=8.0
+            )
+
+    def _show_ok(self, gen: int) -> None:
+        self.last_error = None
+        f = self.timings_ms.get("frequency", math.nan)
+        t = self.timings_ms.get("time", math.nan)
+        self.controls.status.content = (
+            f"✓ up to date (update {gen}) — computed in {f:.0f} ms (frequency domain) "
+            f"and {t:.0f} ms (time domain)"
+        )
+
+    # ------------------------------------------------------------------------ lifecycle
+    def close(self) -> None:
+        """Stop both threads and drop the results (on disconnect)."""
+        self._closed = True
+        self.paper_tab.close()
+        self.worker.stop()
+        self.animator.stop()
+        self._cache.clear()
+        with self._view_lock:
+            self._time = None
+            self._freq = None
