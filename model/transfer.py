@@ -25,8 +25,9 @@ The paper's 6th-order denominator of Eq. 9 is D(s)·Q(s): it carries the cancell
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -39,12 +40,28 @@ if TYPE_CHECKING:  # python-control is imported lazily: it is slow to import
 __all__ = [
     "TransferPolynomials",
     "FrequencyResponse",
+    "ResponseEvaluator",
+    "ComplexArray",
     "transfer_polynomials",
     "transfer_functions",
+    "control_transfer_functions",
     "frequency_response",
+    "response_evaluator",
     "paper_denominator_eq9",
     "polyval_last_axis",
+    "resistance_inductance",
+    "as_frequency_grid",
 ]
+
+ComplexArray: TypeAlias = NDArray[np.complexfloating[Any, Any]]
+"""Complex frequencies s [rad/s] (any complex dtype)."""
+
+ResponseEvaluator: TypeAlias = Callable[
+    [ComplexArray],
+    tuple[NDArray[np.complex128], NDArray[np.complex128], NDArray[np.complex128]],
+]
+"""H1–H3 of one model at complex frequencies s [rad/s]: ``s`` of shape (m,) or (..., m),
+with the leading axes of the model's R/L_i sweep, gives three arrays of shape (..., m)."""
 
 
 @dataclass(frozen=True)
@@ -86,6 +103,37 @@ class FrequencyResponse:
         """Angular frequencies ω = 2π f [rad/s]."""
         return 2.0 * np.pi * self.freq_hz
 
+    @classmethod
+    def evaluate(cls, freq_hz: ArrayLike, evaluator: ResponseEvaluator) -> FrequencyResponse:
+        """H1–H3 of ``evaluator`` at s = j 2π f on the grid ``freq_hz`` [Hz] (checked)."""
+        f = as_frequency_grid(freq_hz)
+        h1, h2, h3 = evaluator(2j * np.pi * f)
+        return cls(freq_hz=f, h1=h1, h2=h2, h3=h3)
+
+
+def as_frequency_grid(freq_hz: ArrayLike) -> NDArray[np.float64]:
+    """``freq_hz`` as a float array, checked: 1-D, non-empty, finite and > 0 [Hz].
+
+    Raises
+    ------
+    ValueError
+        Otherwise.
+    """
+    f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
+    if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
+        raise ValueError("freq_hz must be a non-empty 1-D array of finite frequencies > 0 Hz")
+    return f
+
+
+def resistance_inductance(
+    params: SuspensionParams, R: ArrayLike | None = None, Li: ArrayLike | None = None
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """R [Ω] and L_i [H] from ``params`` or the overriding sweep values, broadcast together."""
+    r = np.asarray(params.R if R is None else R, dtype=float)
+    li = np.asarray(params.Li if Li is None else Li, dtype=float)
+    r, li = np.broadcast_arrays(r, li)
+    return r, li
+
 
 def transfer_polynomials(
     params: SuspensionParams,
@@ -107,9 +155,7 @@ def transfer_polynomials(
     TransferPolynomials
         ``den`` has 6 coefficients (s⁵ … s⁰) and every numerator 6 too (padded with zeros).
     """
-    r = np.asarray(params.R if R is None else R, dtype=float)
-    li = np.asarray(params.Li if Li is None else Li, dtype=float)
-    r, li = np.broadcast_arrays(r, li)
+    r, li = resistance_inductance(params, R, Li)
     ms, mu, ks, kt = params.ms, params.unsprung_mass_passive, params.ks, params.kt
     phi2, ie, ce = params.phi**2, params.Ie, params.ce
     m_sum = ms + mu
@@ -182,18 +228,29 @@ def transfer_functions(
         Body acceleration [1/s²], suspension travel [-] and tyre deflection [-] per unit
         road displacement (paper Eq. 6–8, re-derived; see the module docstring).
     """
-    import control
+    return control_transfer_functions(transfer_polynomials(params))
 
-    poly = transfer_polynomials(params)
+
+def control_transfer_functions(
+    poly: TransferPolynomials,
+) -> tuple[control.TransferFunction, control.TransferFunction, control.TransferFunction]:
+    """python-control ``TransferFunction`` objects (input ``z_g``) of the polynomials ``poly``.
+
+    The outputs are labelled ``body_acceleration``, ``suspension_travel``, ``tyre_deflection``;
+    leading zeros of the numerators are trimmed. ``poly`` must have no sweep axes.
+    """
+    import control  # the one lazy import: python-control is slow to import
+
     names = ("body_acceleration", "suspension_travel", "tyre_deflection")
     nums = (poly.num_h1, poly.num_h2, poly.num_h3)
-    return tuple(  # type: ignore[return-value]
+    h1, h2, h3 = (
         control.tf(np.trim_zeros(num, "f"), poly.den, inputs="z_g", outputs=name)
         for num, name in zip(nums, names, strict=True)
     )
+    return h1, h2, h3
 
 
-def polyval_last_axis(coeffs: NDArray[np.float64], s: NDArray[np.complex128]) -> NDArray:
+def polyval_last_axis(coeffs: NDArray[np.float64], s: ComplexArray) -> NDArray[np.complex128]:
     """Evaluate polynomials stored along the last axis of ``coeffs`` at points ``s`` (Horner).
 
     ``coeffs`` of shape (..., n) and ``s`` of shape (m,) or (..., m) give shape (..., m).
@@ -202,6 +259,35 @@ def polyval_last_axis(coeffs: NDArray[np.float64], s: NDArray[np.complex128]) ->
     for k in range(coeffs.shape[-1]):
         out = out * s + coeffs[..., k, np.newaxis]
     return out
+
+
+def response_evaluator(
+    params: SuspensionParams,
+    R: ArrayLike | None = None,
+    Li: ArrayLike | None = None,
+) -> ResponseEvaluator:
+    """H1–H3 of the paper's model (Section 2) as a function of s, polynomials computed once.
+
+    Parameters
+    ----------
+    params : SuspensionParams
+        Model parameters.
+    R, Li : array_like, optional
+        Sweep values of R [Ω] and L_i [H]; their broadcast shape leads every result.
+    """
+    poly = transfer_polynomials(params, R=R, Li=Li)
+
+    def evaluate(
+        s: ComplexArray,
+    ) -> tuple[NDArray[np.complex128], NDArray[np.complex128], NDArray[np.complex128]]:
+        den = polyval_last_axis(poly.den, s)
+        return (
+            polyval_last_axis(poly.num_h1, s) / den,
+            polyval_last_axis(poly.num_h2, s) / den,
+            polyval_last_axis(poly.num_h3, s) / den,
+        )
+
+    return evaluate
 
 
 def frequency_response(
@@ -225,15 +311,4 @@ def frequency_response(
     -------
     FrequencyResponse
     """
-    f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
-    if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
-        raise ValueError("freq_hz must be a non-empty 1-D array of finite frequencies > 0 Hz")
-    poly = transfer_polynomials(params, R=R, Li=Li)
-    s = 2j * np.pi * f
-    den = polyval_last_axis(poly.den, s)
-    return FrequencyResponse(
-        freq_hz=f,
-        h1=polyval_last_axis(poly.num_h1, s) / den,
-        h2=polyval_last_axis(poly.num_h2, s) / den,
-        h3=polyval_last_axis(poly.num_h3, s) / den,
-    )
+    return FrequencyResponse.evaluate(freq_hz, response_evaluator(params, R=R, Li=Li))
