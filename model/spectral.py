@@ -1,25 +1,23 @@
-"""Frequency-domain performance of the PEMSS: output PSDs (Eq. 10), ride index, PSD peaks, sweeps.
+"""Frequency-domain performance: output PSDs (Eq. 10), ride index, PSD peaks, sweeps.
 
-The data behind the paper's Figs. 4–9.
+The data behind the paper's Figs. 4–9, for either linear model (model/freq_models.py):
+``model="paper"`` (Section 2, the default everywhere) or ``model="modified"`` (the time-domain
+model of Section 3 at a fixed R, MODEL.md §2b).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from model.freq_grids import RI_BAND_HZ
+from model.freq_models import ModelName, frequency_model
 from model.params import SuspensionParams
 from model.road import RoadSpectrum
-from model.transfer import (
-    FrequencyResponse,
-    frequency_response,
-    polyval_last_axis,
-    transfer_polynomials,
-)
-from model.weighting import wk_magnitude
+from model.transfer import FrequencyResponse
 
 __all__ = [
     "FrequencyPanel",
@@ -32,12 +30,6 @@ __all__ = [
     "sweep",
 ]
 
-RI_BAND_HZ = (0.5, 80.0)
-"""Integration band of the ride index [Hz] (ISO 2631-1 W_k range)."""
-
-_RI_POINTS = 4001  # odd, for Simpson's rule on ln f
-_PEAK_BAND_HZ = (0.01, 500.0)
-_PEAK_POINTS = 1500
 _REFINE_POINTS = 41
 _REFINE_ROUNDS = 2
 
@@ -47,31 +39,21 @@ def default_display_grid(n: int = 500) -> NDArray[np.float64]:
     return np.logspace(-1.0, 2.0, n)
 
 
-@lru_cache(maxsize=1)
-def _ri_grid() -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Frequencies [Hz] of the RI integral and Simpson weights for ∫ · df on ln f."""
-    f = np.geomspace(*RI_BAND_HZ, _RI_POINTS)
-    h = np.log(f[-1] / f[0]) / (_RI_POINTS - 1)
-    simpson = np.ones(_RI_POINTS)
-    simpson[1:-1:2] = 4.0
-    simpson[2:-1:2] = 2.0
-    weights = simpson * h / 3.0 * f * wk_magnitude(f) ** 2  # df = f dln f; W_k² folded in
-    f.setflags(write=False)
-    weights.setflags(write=False)
-    return f, weights
-
-
 def ride_index(
     params: SuspensionParams,
     road: RoadSpectrum,
     speed_m_s: float,
     R: ArrayLike | None = None,
     Li: ArrayLike | None = None,
+    *,
+    model: ModelName = "paper",
 ) -> NDArray[np.float64] | float:
     """Ride index RI [m/s²]: W_k-weighted r.m.s. body acceleration (ISO 2631-1).
 
     RI = sqrt(∫ W_k(f)² G_a(f) df) over 0.5–80 Hz with G_a(f) = 2π |H1(j2πf)|² G_zg(2πf)
-    per Hz (Eq. 10, 11).
+    per Hz (Eq. 10, 11). The paper's model is integrated by Simpson's rule on 4001 points in
+    ln f; the modified one by Gauss–Legendre panels graded towards its modes and the zeros of
+    H1 (model/freq_grids.py), which also resolves its nearly undamped wheel hop.
 
     Parameters
     ----------
@@ -81,23 +63,27 @@ def ride_index(
         Vehicle speed v [m/s].
     R, Li : array_like, optional
         Sweep values [Ω], [H]; the result has their broadcast shape.
+    model : {"paper", "modified"}
+        Section 2's model (Eq. 6–8) or the modified model of MODEL.md §2b (Eq. 12, E = 0).
     """
-    f, weights = _ri_grid()
-    resp = frequency_response(params, f, R=R, Li=Li)
-    g_a_per_hz = 2.0 * np.pi * np.abs(resp.h1) ** 2 * road.psd_omega(resp.omega, speed_m_s)
-    ri = np.sqrt(g_a_per_hz @ weights)
+    fm = frequency_model(model)
+    f, weights = fm.ri_quadrature(params, R, Li)
+    h1 = fm.evaluator(params, R, Li)(2j * np.pi * f)[0]
+    g_a_per_hz = 2.0 * np.pi * np.abs(h1) ** 2 * road.psd_omega(2.0 * np.pi * f, speed_m_s)
+    ri = np.sqrt(g_a_per_hz @ weights if weights.ndim == 1 else np.sum(g_a_per_hz * weights, -1))
     return float(ri) if ri.ndim == 0 else ri
 
 
 def _refine_peak(
     log_f_lo: NDArray[np.float64],
     log_f_hi: NDArray[np.float64],
-    log_psd,  # callable: log f array (..., m) -> log PSD (..., m)
+    log_psd: Callable[[NDArray[np.float64]], NDArray[np.float64]],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Locate the maximum of ``log_psd`` inside [lo, hi] (vectorised over leading axes).
 
     Repeated dense resampling around the best sample, finished by a parabola through the
-    three best points; the peak frequency is found to ~1e-7 in ln f.
+    three best points; the peak frequency is found to ~1e-7 in ln f. ``log_psd`` maps ln f
+    of shape (..., m) to the log PSD of the same shape.
     """
     lo, hi = log_f_lo, log_f_hi
     t = np.linspace(0.0, 1.0, _REFINE_POINTS)
@@ -125,10 +111,25 @@ def psd_peaks(
     speed_m_s: float,
     R: ArrayLike | None = None,
     Li: ArrayLike | None = None,
+    *,
+    model: ModelName = "paper",
 ) -> dict[str, NDArray[np.float64]]:
     """Peak values over frequency of the suspension-travel and tyre-deflection PSDs (Eq. 10).
 
-    "Max of G_Zsu" and "Max of G_Zug" of the paper's Figs. 5, 6, 8, 9, per rad/s like Eq. 11.
+    "Max of G_Zsu" and "Max of G_Zug" of the paper's Figs. 5, 6, 8, 9, per rad/s like Eq. 11,
+    over 0.01–500 Hz: the largest sample of a log grid (for the modified model with extra
+    samples at each of its modes, model/freq_grids.py), refined between its neighbours.
+
+    Parameters
+    ----------
+    params : SuspensionParams
+    road : RoadSpectrum
+    speed_m_s : float
+        Vehicle speed v [m/s].
+    R, Li : array_like, optional
+        Sweep values [Ω], [H].
+    model : {"paper", "modified"}
+        Section 2's model or the modified model of MODEL.md §2b.
 
     Returns
     -------
@@ -137,44 +138,31 @@ def psd_peaks(
         frequencies where they occur, ``peak_freq_suspension_travel_hz`` and
         ``peak_freq_tyre_deflection_hz`` [Hz]. Arrays have the broadcast shape of R and Li.
     """
-    f = _peak_grid()
+    fm = frequency_model(model)
+    f = fm.peak_grid(params, R, Li)
     log_f = np.log(f)
-    poly = transfer_polynomials(params, R=R, Li=Li)
-    s = 2j * np.pi * f
-    den = polyval_last_axis(poly.den, s)
+    evaluate = fm.evaluator(params, R, Li)
+    responses = evaluate(2j * np.pi * f)
     road_psd = road.psd_omega(2.0 * np.pi * f, speed_m_s)
     out: dict[str, NDArray[np.float64]] = {}
-    for key, num in (("suspension_travel", poly.num_h2), ("tyre_deflection", poly.num_h3)):
-        h = polyval_last_axis(num, s) / den
-        k = np.clip(np.argmax(np.abs(h) ** 2 * road_psd, axis=-1), 1, _PEAK_POINTS - 2)
+    for key, index in (("suspension_travel", 1), ("tyre_deflection", 2)):
+        psd = np.abs(responses[index]) ** 2 * road_psd
+        k = np.clip(np.argmax(psd, axis=-1), 1, psd.shape[-1] - 2)[..., None]
+        grid = np.broadcast_to(log_f, psd.shape)
 
-        def log_psd(x: NDArray[np.float64], num: NDArray = num) -> NDArray[np.float64]:
-            return _log_psd_at(poly.den, num, road, speed_m_s, x)
+        def log_psd(x: NDArray[np.float64], index: int = index) -> NDArray[np.float64]:
+            omega = 2.0 * np.pi * np.exp(x)
+            h = evaluate(1j * omega)[index]
+            return np.log(np.abs(h) ** 2 * road.psd_omega(omega, speed_m_s))
 
-        x_peak, y_peak = _refine_peak(log_f[k - 1], log_f[k + 1], log_psd)
+        x_peak, y_peak = _refine_peak(
+            np.take_along_axis(grid, k - 1, -1)[..., 0],
+            np.take_along_axis(grid, k + 1, -1)[..., 0],
+            log_psd,
+        )
         out[f"max_psd_{key}"] = np.exp(y_peak)
         out[f"peak_freq_{key}_hz"] = np.exp(x_peak)
     return out
-
-
-@lru_cache(maxsize=1)
-def _peak_grid() -> NDArray[np.float64]:
-    f = np.geomspace(*_PEAK_BAND_HZ, _PEAK_POINTS)
-    f.setflags(write=False)
-    return f
-
-
-def _log_psd_at(
-    den: NDArray[np.float64],
-    num: NDArray[np.float64],
-    road: RoadSpectrum,
-    speed_m_s: float,
-    log_f: NDArray[np.float64],
-) -> NDArray[np.float64]:
-    """ln of |num/den|²·G_zg at frequencies ``exp(log_f)`` (rows broadcast with the polynomials)."""
-    omega = 2.0 * np.pi * np.exp(log_f)
-    h = polyval_last_axis(num, 1j * omega) / polyval_last_axis(den, 1j * omega)
-    return np.log(np.abs(h) ** 2 * road.psd_omega(omega, speed_m_s))
 
 
 @dataclass(frozen=True)
@@ -195,6 +183,8 @@ class FrequencyPanel:
         PSD peaks [m²/(rad/s)].
     peak_freq_suspension_travel_hz, peak_freq_tyre_deflection_hz : float
         Where those peaks occur [Hz].
+    model : str
+        Which model: ``"paper"`` (Section 2) or ``"modified"`` (MODEL.md §2b).
     """
 
     response: FrequencyResponse
@@ -207,6 +197,7 @@ class FrequencyPanel:
     max_psd_tyre_deflection: float
     peak_freq_suspension_travel_hz: float
     peak_freq_tyre_deflection_hz: float
+    model: str = "paper"
 
     @property
     def freq_hz(self) -> NDArray[np.float64]:
@@ -219,6 +210,8 @@ def frequency_panel(
     road: RoadSpectrum,
     speed_m_s: float | None = None,
     freq_hz: ArrayLike | None = None,
+    *,
+    model: ModelName = "paper",
 ) -> FrequencyPanel:
     """Compute H1–H3, the PSDs of Eq. 10, RI and the PSD peaks for one parameter set.
 
@@ -230,16 +223,25 @@ def frequency_panel(
         Vehicle speed [m/s]; default ``params.speed``.
     freq_hz : array_like, optional
         Display grid [Hz]; default 500 log-spaced points 0.1–100 Hz.
+    model : {"paper", "modified"}
+        Section 2's model (Eq. 6–9) or the modified model of the simulation (MODEL.md §2b,
+        Eq. 12 at a fixed R with E = 0), e.g. ``frequency_panel(p, road, model="modified")``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown model, a bad grid, or non-finite results (overflow).
     """
+    fm = frequency_model(model)
     v = params.speed if speed_m_s is None else float(speed_m_s)
     f = default_display_grid() if freq_hz is None else freq_hz
     with np.errstate(all="ignore"):  # overflow is reported below, not warned about
-        resp = frequency_response(params, f)
+        resp = FrequencyResponse.evaluate(f, fm.evaluator(params, None, None))
         road_psd = road.psd_omega(resp.omega, v)
-        peaks = psd_peaks(params, road, v)
-        ri = float(ride_index(params, road, v))
-    numbers = [resp.h1, resp.h2, resp.h3, road_psd, ri, *peaks.values()]
-    if not all(np.all(np.isfinite(x)) for x in numbers):
+        peaks = psd_peaks(params, road, v, model=model)
+        ri = float(ride_index(params, road, v, model=model))
+    arrays = (resp.h1, resp.h2, resp.h3, road_psd, np.asarray(ri), *peaks.values())
+    if not all(np.all(np.isfinite(a)) for a in arrays):
         raise ValueError(
             "the model gives non-finite values for these inputs (overflow): allowed are "
             "parameters, speeds and frequencies of physically plausible size"
@@ -252,6 +254,7 @@ def frequency_panel(
         psd_tyre_deflection=np.abs(resp.h3) ** 2 * road_psd,
         ride_index_m_s2=ri,
         **{k: float(val) for k, val in peaks.items()},
+        model=fm.name,
     )
 
 
@@ -285,6 +288,8 @@ def sweep(
     parameter: str,
     values: ArrayLike,
     speeds_m_s: ArrayLike,
+    *,
+    model: ModelName = "paper",
 ) -> SweepResult:
     """RI, Max G_Zsu and Max G_Zug over ``values`` of R or L_i at several speeds.
 
@@ -300,7 +305,10 @@ def sweep(
         Values of it, each valid for :class:`SuspensionParams`.
     speeds_m_s : array_like
         Vehicle speeds [m/s], > 0.
+    model : {"paper", "modified"}
+        Section 2's model or the modified model of MODEL.md §2b.
     """
+    frequency_model(model)  # validates the name first
     if parameter not in ("R", "Li"):
         raise ValueError(f"parameter {parameter!r} cannot be swept; allowed: R, Li")
     vals = np.atleast_1d(np.asarray(values, dtype=float))
@@ -311,8 +319,8 @@ def sweep(
         raise ValueError("speeds must be finite and > 0 m/s")
     kw = {parameter: vals}
     v_ref = 1.0
-    ri_ref = np.asarray(ride_index(params, road, v_ref, **kw))
-    peaks = psd_peaks(params, road, v_ref, **kw)
+    ri_ref = np.asarray(ride_index(params, road, v_ref, **kw, model=model))
+    peaks = psd_peaks(params, road, v_ref, **kw, model=model)
     scale = (speeds / v_ref) ** (road.waviness - 1.0)
     return SweepResult(
         parameter=parameter,
