@@ -1,25 +1,16 @@
-"""Physics of the EMD quarter car: parameters, roads, transfer functions, metrics, simulation.
+"""The physics of the EMD quarter car (MODEL.md); no GUI, plotting or engine imports.
 
-This package imports no GUI or plotting library.
+* parameters and inputs: ``params.py`` (Table 1), ``road.py`` (road PSDs, Eq. 11),
+  ``road_profile.py`` (ISO 8608 synthesis, CSV import with plausibility bounds),
+  ``scenario.py`` (the one description of a run, and its JSON file);
+* frequency domain: ``transfer.py`` (H1–H3 of Section 2, Eq. 1–9), ``weighting.py``
+  (ISO 2631-1 W_k, comfort bands), ``spectral.py`` (PSDs of Eq. 10, ride index, PSD peaks,
+  the sweeps of Figs. 4–9);
+* time domain: ``controllers.py`` (Eq. 17–19 and their labels), ``simulation.py``
+  (Eq. 12–16, compiled integrator), ``sim_metrics.py`` (RI, MST, MTD, energies, Welch PSDs),
+  ``timeseries.py`` (the time-series table and CSV writer);
+* the paper: ``paper.py`` (its experiments) and ``claims.py`` (verdicts on C1–C10).
+
+Import the modules themselves (``from model.scenario import Scenario``); this package file
+imports nothing, so importing one module never runs the others.
 """
-
-from model.params import PARAM_UNITS, SuspensionParams
-from model.road import ISO_CLASSES, ROAD_NAMES, RoadSpectrum, road_spectrum
-from model.spectral import FrequencyPanel, SweepResult, frequency_panel, ride_index, sweep
-from model.transfer import frequency_response, transfer_functions
-
-__all__ = [
-    "ISO_CLASSES",
-    "PARAM_UNITS",
-    "ROAD_NAMES",
-    "FrequencyPanel",
-    "RoadSpectrum",
-    "SuspensionParams",
-    "SweepResult",
-    "frequency_panel",
-    "frequency_response",
-    "ride_index",
-    "road_spectrum",
-    "sweep",
-    "transfer_functions",
-]

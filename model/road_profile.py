@@ -93,7 +93,9 @@ class RoadProfile:
             raise RoadProfileError("a road profile needs ≥ 2 samples of x and elevation")
         if not (np.all(np.isfinite(x)) and np.all(np.isfinite(z))):
             raise RoadProfileError("road profile values must be finite")
-        if np.any(np.diff(x) <= 0):
+        with np.errstate(over="ignore"):  # a step beyond the float range still increases
+            increasing = bool(np.all(np.diff(x) > 0))
+        if not increasing:
             raise RoadProfileError(f"{self.axis} must be strictly increasing")
         x.setflags(write=False)
         z.setflags(write=False)
@@ -206,7 +208,7 @@ def check_plausible(
     ----------
     axis : {"distance", "time"}
     x, elevation_m : ndarray
-        Samples, finite, ``x`` strictly increasing.
+        Finite samples (slopes are judged where ``x`` increases).
     where : callable
         ``where(k)`` names sample ``k`` in the message (e.g. ``"line 5"``).
 
@@ -229,7 +231,9 @@ def check_plausible(
             f"allowed |elevation| ≤ {MAX_ABS_ELEVATION_M:g} m"
         )
     limit = MAX_SLOPE if axis == "distance" else MAX_VERTICAL_SPEED_M_S
-    rate = np.abs(np.diff(elevation_m)) / np.diff(x)
+    dx = np.diff(x)
+    with np.errstate(divide="ignore", invalid="ignore"):  # dx ≤ 0 is reported elsewhere
+        rate = np.where(dx > 0, np.abs(np.diff(elevation_m)) / dx, 0.0)
     bad = np.flatnonzero(rate > limit)
     if bad.size:
         k = int(bad[0])
@@ -307,12 +311,12 @@ def load_profile_csv(
             raise RoadProfileError(f"{label}, line {k + 2}: {row!r} is not numeric") from None
         if not np.all(np.isfinite(values[k])):
             raise RoadProfileError(f"{label}, line {k + 2}: {row!r} is not finite")
+    axis: Literal["distance", "time"] = "distance" if header[0] == "distance_m" else "time"
+    check_plausible(axis, values[:, 0], values[:, 1], lambda k: f"{label}, line {k + 2}")
     steps = np.diff(values[:, 0])
     if np.any(steps <= 0):
         bad = int(np.argmax(steps <= 0)) + 3
         raise RoadProfileError(f"{label}, line {bad}: {header[0]} must be strictly increasing")
-    axis: Literal["distance", "time"] = "distance" if header[0] == "distance_m" else "time"
-    check_plausible(axis, values[:, 0], values[:, 1], lambda k: f"{label}, line {k + 2}")
     return RoadProfile(axis=axis, x=values[:, 0], elevation_m=values[:, 1], name=label)
 
 

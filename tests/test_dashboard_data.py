@@ -12,13 +12,14 @@ import numpy as np
 import pytest
 
 from app.dashboard.controls import InputError, check_control_ranges
+from app.dashboard.files import series_file
 from app.dashboard.paper_tab import FIGURE_BUTTONS, FIGURE_SCENARIOS
 from app.dashboard.pipeline import compute_time
 from app.paper.data import PaperData, PaperResults, compute_paper_results
 from app.paper.figures import FIGURE_TITLES
 from model.params import SuspensionParams
 from model.scenario import DEFAULT_DURATION_S, Scenario
-from model.timeseries import OUT_COLUMNS, write_time_series
+from model.timeseries import OUT_COLUMNS
 
 
 def _fake(delay_s: float = 0.0, fail: bool = False):
@@ -94,13 +95,13 @@ def test_paper_results_come_from_the_computed_data() -> None:
 def test_reduced_run_keeps_the_final_sample_and_writes_the_cli_columns() -> None:
     out = compute_time(Scenario(controller="hybrid", road="C", seed=0))
     assert out is not None
-    run = out.run
+    run = out.run.series
     assert run.time_s[-1] == pytest.approx(DEFAULT_DURATION_S)
-    assert run.capacitor_v[-1] == run.metrics.capacitor_voltage_final_v
+    assert run.capacitor_v[-1] == out.run.metrics.capacitor_voltage_final_v
     assert np.all(np.diff(run.time_s) > 0)
-    text = io.StringIO()
-    write_time_series(text, run)
-    rows = list(csv.reader(io.StringIO(text.getvalue())))
+    name, data = series_file(out.run)  # what "Download time series (CSV)" sends
+    assert name == "emd-lab-SAEMSS-A-time-series.csv"
+    rows = list(csv.reader(io.StringIO(data.decode())))
     assert rows[0] == list(OUT_COLUMNS)
     assert len(rows) == run.time_s.size + 1
     assert float(rows[-1][OUT_COLUMNS.index("capacitor_v")]) == pytest.approx(

@@ -22,6 +22,7 @@ __all__ = [
     "parse_float",
     "float_arg",
     "add_command",
+    "add_number_option",
     "add_param_options",
     "params_from_args",
     "load_scenario_arg",
@@ -77,6 +78,17 @@ def add_command(sub: Any, name: str, summary: str, description: str) -> Parser:
     return parser
 
 
+def add_number_option(
+    p: argparse.ArgumentParser,
+    flag: str,
+    metavar: str,
+    help_text: str,
+    default: float | None = None,
+) -> None:
+    """An option ``flag`` taking one finite number (argparse's exit-2 error otherwise)."""
+    p.add_argument(flag, type=float_arg(flag), metavar=metavar, default=default, help=help_text)
+
+
 def add_param_options(p: argparse.ArgumentParser) -> None:
     """``--set NAME=VALUE``, ``--speed``, ``--scenario`` and ``--json``."""
     names = ", ".join(f"{n} [{u}]" for n, u in PARAM_UNITS.items())
@@ -87,12 +99,7 @@ def add_param_options(p: argparse.ArgumentParser) -> None:
         metavar="NAME=VALUE",
         help=f"override a model parameter (SI units; repeatable). Names: {names}",
     )
-    p.add_argument(
-        "--speed",
-        type=float_arg("--speed"),
-        metavar="M_PER_S",
-        help="vehicle speed [m/s] (default 20 = 72 km/h)",
-    )
+    add_number_option(p, "--speed", "M_PER_S", "vehicle speed [m/s] (default 20 = 72 km/h)")
     p.add_argument(
         "--scenario",
         metavar="FILE",

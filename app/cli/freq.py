@@ -9,15 +9,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from app.cli.common import (
-    UsageError,
-    add_command,
-    add_param_options,
-    float_arg,
-    load_scenario_arg,
-    params_from_args,
-    parse_float,
-)
+from app.cli import common
+from app.cli.common import UsageError
 from model.params import PARAM_DESCRIPTIONS, PARAM_UNITS, SuspensionParams
 from model.road import ROAD_NAMES, RoadSpectrum, road_spectrum
 from model.scenario import PROFILE_ROAD
@@ -28,30 +21,24 @@ __all__ = ["register", "run_freq"]
 
 def register(sub: Any) -> None:
     """Add the ``freq`` sub-command to the ``emd-lab`` parser."""
-    p = add_command(
+    p = common.add_command(
         sub,
         "freq",
         "frequency-domain analysis of the passive EMD suspension (paper Section 2)",
         "H1–H3, road and output PSDs (Eq. 10, 11), ride index (ISO 2631-1 W_k) and PSD peaks "
         "of the passive EMD suspension (PEMSS).",
     )
-    add_param_options(p)
+    common.add_param_options(p)
     p.add_argument(
         "--road",
         metavar="NAME",
         help=f"road: {', '.join(ROAD_NAMES)} (default smooth-highway: C_sp=4.8e-7, N=2.1)",
     )
-    p.add_argument(
-        "--csp",
-        type=float_arg("--csp"),
-        metavar="C",
-        help="custom road roughness C_sp of Eq. 11 [m³·(cycles/m)^N], instead of --road",
+    common.add_number_option(
+        p, "--csp", "C", "custom road roughness C_sp of Eq. 11 [m³·(cycles/m)^N], instead of --road"
     )
-    p.add_argument(
-        "--waviness",
-        type=float_arg("--waviness"),
-        metavar="N",
-        help="custom road waviness N of Eq. 11 (0.5–4, default 2), with --csp",
+    common.add_number_option(
+        p, "--waviness", "N", "custom road waviness N of Eq. 11 (0.5–4, default 2), with --csp"
     )
     p.add_argument(
         "--freq-hz",
@@ -76,7 +63,7 @@ def _road_from_args(args: argparse.Namespace) -> RoadSpectrum:
 
 
 def _parse_freq_list(text: str) -> NDArray[np.float64]:
-    values = [parse_float(t, "--freq-hz") for t in text.split(",") if t.strip()]
+    values = [common.parse_float(t, "--freq-hz") for t in text.split(",") if t.strip()]
     if not values:
         raise UsageError("--freq-hz needs at least one frequency, e.g. 0.5,1,2")
     f = np.array(values)
@@ -87,8 +74,8 @@ def _parse_freq_list(text: str) -> NDArray[np.float64]:
 
 def run_freq(args: argparse.Namespace) -> int:
     """Run ``emd-lab freq`` (raises :class:`UsageError` on bad input)."""
-    scenario = load_scenario_arg(args.scenario)
-    params = params_from_args(args.set, args.speed, scenario.params if scenario else None)
+    scenario = common.load_scenario_arg(args.scenario)
+    params = common.params_from_args(args.set, args.speed, scenario.params if scenario else None)
     if scenario is not None and args.road is None and args.csp is None:
         if scenario.road == PROFILE_ROAD:
             raise UsageError(

@@ -6,7 +6,7 @@ import argparse
 import os
 from typing import Any
 
-from app.cli.common import UsageError, add_command
+from app.cli import common
 from app.paper.report import reproduce
 
 __all__ = ["register"]
@@ -14,7 +14,7 @@ __all__ = ["register"]
 
 def register(sub: Any) -> None:
     """Add the ``reproduce`` sub-command to the ``emd-lab`` parser."""
-    p = add_command(
+    p = common.add_command(
         sub,
         "reproduce",
         "regenerate the paper's figures (HTML, PNG, CSV) and a claims report",
@@ -35,6 +35,6 @@ def _run(args: argparse.Namespace) -> int:
     try:
         os.makedirs(args.out, exist_ok=True)
     except OSError as exc:
-        raise UsageError(f"--out {args.out!r}: {exc.strerror}") from None
+        raise common.UsageError(f"--out {args.out!r}: {exc.strerror}") from None
     reproduce(args.out, quick=args.quick)
     return 0

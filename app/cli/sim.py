@@ -7,14 +7,8 @@ import json
 import os
 from typing import Any
 
-from app.cli.common import (
-    UsageError,
-    add_command,
-    add_param_options,
-    float_arg,
-    load_scenario_arg,
-    params_from_args,
-)
+from app.cli import common
+from app.cli.common import UsageError
 from model.controllers import CONTROLLER_LABELS, CONTROLLER_NAMES
 from model.road import ROAD_NAMES
 from model.road_profile import RoadProfileError, load_profile_csv
@@ -28,7 +22,7 @@ __all__ = ["register", "run_sim", "scenario_from_args"]
 
 def register(sub: Any) -> None:
     """Add the ``sim`` sub-command to the ``emd-lab`` parser."""
-    p = add_command(
+    p = common.add_command(
         sub,
         "sim",
         "time-domain simulation of the semi-active EMD suspension (paper Section 3)",
@@ -44,7 +38,7 @@ def register(sub: Any) -> None:
         + ", ".join(f"{n} = {CONTROLLER_LABELS[n]}" for n in CONTROLLER_NAMES)
         + " (default passive, or the scenario's)",
     )
-    add_param_options(p)
+    common.add_param_options(p)
     p.add_argument(
         "--road",
         default=None,
@@ -52,23 +46,19 @@ def register(sub: Any) -> None:
         help=f"road: {', '.join(ROAD_NAMES)} (ISO 8608 synthesis) or a CSV file with header "
         "distance_m,elevation_m or time_s,elevation_m (default C, or the scenario's)",
     )
-    p.add_argument(
+    common.add_number_option(
+        p,
         "--duration",
-        type=float_arg("--duration"),
-        metavar="S",
-        help=f"simulated time [s] (default {DEFAULT_DURATION_S:g}, or the CSV's length)",
+        "S",
+        f"simulated time [s] (default {DEFAULT_DURATION_S:g}, or the CSV's length)",
     )
     p.add_argument(
         "--seed", type=int, default=None, help="seed of the synthesised road (default 0)"
     )
-    p.add_argument(
-        "--settle",
-        type=float_arg("--settle"),
-        default=None,
-        metavar="S",
-        help="settling time excluded from RI, MST, MTD [s] (default "
+    common.add_number_option(
+        p, "--settle", "S", "settling time excluded from RI, MST, MTD [s] (default "
         f"{SYNTHESISED_SETTLE_S:g} on a synthesised road, 0 on a CSV road)",
-    )
+    )  # fmt: skip
     p.add_argument(
         "--out",
         metavar="PATH.csv",
@@ -90,8 +80,8 @@ def scenario_from_args(args: argparse.Namespace) -> Scenario:
     UsageError
         For any bad value, with the message of the check that failed.
     """
-    base = load_scenario_arg(args.scenario) or Scenario()
-    changes: dict[str, Any] = {"params": params_from_args(args.set, args.speed, base.params)}
+    base = common.load_scenario_arg(args.scenario) or Scenario()
+    changes: dict[str, Any] = {"params": common.params_from_args(args.set, args.speed, base.params)}
     if args.controller is not None:
         changes["controller"] = args.controller.strip().lower()
     if args.seed is not None:

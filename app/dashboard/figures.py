@@ -306,7 +306,7 @@ def voltage_figure(time: TimeOutputs, cursor_s: float = 0.0, gen: int = 0) -> Pr
     data: list[dict[str, Any]] = []
     for name in CONTROLLER_NAMES:
         run: ControllerRun = time.runs[name]
-        t, e = _decimate(run.time_s, run.capacitor_v)
+        t, e = _decimate(run.series.time_s, run.series.capacitor_v)
         selected = name == time.selected
         data.append(
             {

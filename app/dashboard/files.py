@@ -34,7 +34,7 @@ def scenario_file(scenario: Scenario) -> bytes:
 def series_file(run: ControllerRun) -> tuple[str, bytes]:
     """(file name, CSV bytes) of a run's time series, columns of ``emd-lab sim --out``."""
     text = io.StringIO()
-    write_time_series(text, run)
+    write_time_series(text, run.series)
     name = f"emd-lab-{CONTROLLER_SHORT_LABELS[run.controller]}-time-series.csv"
     return name, text.getvalue().encode()
 

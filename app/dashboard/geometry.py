@@ -49,7 +49,7 @@ class Frame:
 
 def frame_at(run: ControllerRun, speed_m_s: float, time_s: float) -> Frame:
     """Linearly interpolated state of ``run`` at ``time_s`` [s] (clipped to the record)."""
-    t = run.time_s
+    t = run.series.time_s
     ts = min(max(float(time_s), float(t[0])), float(t[-1]))
     k = min(int(np.searchsorted(t, ts, side="right")) - 1, t.size - 2)
     k = max(k, 0)
@@ -61,13 +61,13 @@ def frame_at(run: ControllerRun, speed_m_s: float, time_s: float) -> Frame:
     return Frame(
         time_s=ts,
         distance_m=speed_m_s * ts,
-        zg_m=at(run.zg_m),
-        zs_m=at(run.zs_m),
-        zemd_m=at(run.zemd_m),
-        zu_m=at(run.zu_m),
-        current_a=at(run.current_a),
+        zg_m=at(run.series.zg_m),
+        zs_m=at(run.series.zs_m),
+        zemd_m=at(run.series.zemd_m),
+        zu_m=at(run.series.zu_m),
+        current_a=at(run.series.current_a),
         power_w=at(run.power_w),
-        capacitor_v=at(run.capacitor_v),
+        capacitor_v=at(run.series.capacitor_v),
     )
 
 
@@ -155,8 +155,8 @@ def road_geometry(run: ControllerRun, speed_m_s: float) -> tuple[Mesh, Mesh, Mes
     Plain triangle meshes only: fat line segments along a 200 m profile cost ~50 ms per frame
     in software WebGL, these cost next to nothing.
     """
-    x = speed_m_s * run.time_s
-    z = run.zg_m
+    x = speed_m_s * run.series.time_s
+    z = run.series.zg_m
     x_end = float(x[-1])
     lead_in = np.linspace(-LEAD_M, 0.0, 16)[:-1]
     lead_out = np.linspace(x_end, x_end + LEAD_M, 16)[1:]

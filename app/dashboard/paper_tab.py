@@ -50,33 +50,30 @@ class FigureConditions:
     note: str
 
 
-def _conditions(
-    changes: dict[str, float], controller: str, road: str, note: str
-) -> FigureConditions:
-    params = SuspensionParams().replace(**changes)
-    return FigureConditions(Scenario(params=params, controller=controller, road=road), note)
+def _sweep(swept: str, fixed: str, changes: dict[str, float]) -> FigureConditions:
+    """Figs. 4–9: the PEMSS on the smooth highway at 72 km/h, one of R, L_i swept."""
+    params = SuspensionParams().replace(speed=20.0, **changes)
+    note = (
+        f"PEMSS on the smooth highway, {fixed}, 72 km/h (the figure sweeps {swept}; the Bode "
+        f"and PSD plots show {'R = 5.5 Ω' if swept == 'R' else 'L_i = 2 mH'})."
+    )
+    return FigureConditions(Scenario(params, "passive", "smooth-highway"), note)
 
 
-_SWEEP_R = _conditions(
-    {"Li": 0.002, "speed": 20.0}, "passive", "smooth-highway",
-    "PEMSS on the smooth highway, L_i = 2 mH, 72 km/h (the figure sweeps R; the Bode and PSD "
-    "plots show R = 5.5 Ω).",
-)  # fmt: skip
-_SWEEP_LI = _conditions(
-    {"R": 5.5, "speed": 20.0}, "passive", "smooth-highway",
-    "PEMSS on the smooth highway, R = 5.5 Ω, 72 km/h (the figure sweeps L_i; the Bode and "
-    "PSD plots show L_i = 2 mH).",
-)  # fmt: skip
-_TIME_A02 = _conditions(
-    {"alpha": 0.2, "speed": 20.0}, "hybrid", "C",
-    "ISO 8608 class C, seed 0, 72 km/h, paper parameters; SAEMSS-A α = 0.2 animated (the "
-    "time-domain tab compares it with PEMSS and SAEMSS-B).",
-)  # fmt: skip
-_TIME_A1 = _conditions(
-    {"alpha": 1.0, "speed": 20.0}, "hybrid", "C",
-    "ISO 8608 class C, seed 0, 72 km/h, paper parameters; SAEMSS-A α = 1 animated (its Welch "
-    "PSDs beside the analytic PEMSS ones).",
-)  # fmt: skip
+def _time_run(alpha: float, shows: str) -> FigureConditions:
+    """Figs. 13–18: ISO 8608 class C, seed 0, 72 km/h, SAEMSS-A with ``alpha`` animated."""
+    params = SuspensionParams().replace(speed=20.0, alpha=alpha)
+    note = (
+        f"ISO 8608 class C, seed 0, 72 km/h, paper parameters; SAEMSS-A α = {alpha:g} "
+        f"animated ({shows})."
+    )
+    return FigureConditions(Scenario(params, "hybrid", "C", seed=0), note)
+
+
+_SWEEP_R = _sweep("R", "L_i = 2 mH", {"Li": 0.002})
+_SWEEP_LI = _sweep("L_i", "R = 5.5 Ω", {"R": 5.5})
+_TIME_A02 = _time_run(0.2, "the time-domain tab compares it with PEMSS and SAEMSS-B")
+_TIME_A1 = _time_run(1.0, "its Welch PSDs beside the analytic PEMSS ones")
 FIGURE_SCENARIOS: dict[str, FigureConditions] = {
     **dict.fromkeys(("fig04", "fig05", "fig06"), _SWEEP_R),
     **dict.fromkeys(("fig07", "fig08", "fig09"), _SWEEP_LI),

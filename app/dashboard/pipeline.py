@@ -11,6 +11,7 @@ changes. Everything is SI; conversion for display happens in ``figures.py`` and
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import threading
 from collections import OrderedDict
@@ -145,19 +146,12 @@ class ControllerRun:
     ----------
     controller : str
     metrics : SimulationMetrics
+        Of the full-rate record.
     welch : WelchPsds
         Welch PSDs per Hz after the settling time.
-    time_s : ndarray
-        Reduced time grid at :data:`ANIMATION_RATE_HZ` [s]: every n-th integration step and
-        the final one (the last interval may be shorter).
-    zg_m, zs_m, zemd_m, zu_m : ndarray
-        Displacements on ``time_s`` [m].
-    body_acc_m_s2 : ndarray
-        Body acceleration on ``time_s`` [m/s²].
-    current_a, capacitor_v : ndarray
-        Coil current [A] and capacitor voltage E [V] on ``time_s``.
-    resistance_ohm : ndarray
-        Circuit resistance set by the controller on ``time_s`` [Ω].
+    series : SimulationResult
+        The record at :data:`ANIMATION_RATE_HZ`: every n-th integration step and the final one
+        (its ``time_step_s`` is the reduced step; the last interval may be shorter).
     power_w : ndarray
         Mean mechanical power into the circuit over each reduced step [W].
     """
@@ -165,15 +159,7 @@ class ControllerRun:
     controller: str
     metrics: SimulationMetrics
     welch: WelchPsds
-    time_s: NDArray[np.float64]
-    zg_m: NDArray[np.float64]
-    zs_m: NDArray[np.float64]
-    zemd_m: NDArray[np.float64]
-    zu_m: NDArray[np.float64]
-    body_acc_m_s2: NDArray[np.float64]
-    current_a: NDArray[np.float64]
-    capacitor_v: NDArray[np.float64]
-    resistance_ohm: NDArray[np.float64]
+    series: SimulationResult
     power_w: NDArray[np.float64]
 
 
@@ -183,8 +169,13 @@ def _reduce(result: SimulationResult, scenario: Scenario) -> ControllerRun:
     sl = np.arange(0, n, stride)
     if sl[-1] != n - 1:  # keep the final state (final E of the metrics)
         sl = np.append(sl, n - 1)
-    t = result.time_s[sl]
-    w = result.energy_mechanical_in_j[sl]
+    arrays = {
+        f.name: getattr(result, f.name)[sl]
+        for f in dataclasses.fields(result)
+        if isinstance(getattr(result, f.name), np.ndarray)
+    }
+    series = dataclasses.replace(result, time_step_s=stride * result.time_step_s, **arrays)
+    t, w = series.time_s, series.energy_mechanical_in_j
     power = np.empty_like(w)
     power[1:] = np.diff(w) / np.maximum(np.diff(t), 1e-12)
     power[0] = power[1] if power.size > 1 else 0.0
@@ -192,15 +183,7 @@ def _reduce(result: SimulationResult, scenario: Scenario) -> ControllerRun:
         controller=result.controller,
         metrics=scenario.metrics(result),
         welch=welch_psds(result, settle_s=scenario.settle),
-        time_s=t,
-        zg_m=result.zg_m[sl],
-        zs_m=result.zs_m[sl],
-        zemd_m=result.zemd_m[sl],
-        zu_m=result.zu_m[sl],
-        body_acc_m_s2=result.body_acc_m_s2[sl],
-        current_a=result.current_a[sl],
-        capacitor_v=result.capacitor_v[sl],
-        resistance_ohm=result.resistance_ohm[sl],
+        series=series,
         power_w=power,
     )
 

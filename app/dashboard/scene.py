@@ -193,7 +193,7 @@ class QuarterCarScene:
         self, run: ControllerRun, speed_m_s: float, exaggeration: float, road_key: object
     ) -> None:
         """Show a new run: rebuild the road if it changed, set the colour scales."""
-        self._current_scale_a = max(float(np.max(np.abs(run.current_a))), 1e-6)
+        self._current_scale_a = max(float(np.max(np.abs(run.series.current_a))), 1e-6)
         self._power_scale_w = max(float(np.max(np.abs(run.power_w))), 1e-6)
         if road_key != self._road_key:
             for node in self._road_nodes:

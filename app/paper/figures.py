@@ -192,12 +192,10 @@ def to_plotly(spec: FigureSpec) -> go.Figure:
 
 def write_png(spec: FigureSpec, path: str) -> None:
     """Render ``spec`` as a PNG at ``path`` with matplotlib (no browser needed)."""
-    import matplotlib  # here: ~0.5 s to import, only `reproduce` writes PNGs
+    from matplotlib.figure import Figure  # here: ~0.5 s to import, only `reproduce` needs it
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(8, 4.5), dpi=110)
+    fig = Figure(figsize=(8, 4.5), dpi=110)
+    ax = fig.subplots()
     bars = [t for t in spec.traces if t.kind == "bar"]
     if bars:
         n_cat = len(bars[0].x)
@@ -223,4 +221,3 @@ def write_png(spec: FigureSpec, path: str) -> None:
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path)
-    plt.close(fig)

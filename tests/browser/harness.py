@@ -1,6 +1,7 @@
 """Shared helpers of the browser tests and the dashboard benchmark.
 
-* :class:`ServerProcess` — ``emd-lab serve`` in a subprocess on a free port, its log in a file;
+* :class:`ServerProcess`, :func:`free_port`, :func:`headless_tab` — from
+  ``tests/server_harness.py`` (no browser needed);
 * :func:`launch_chromium` — Debian's Chromium with the flags that work here (no download);
 * :class:`DashboardPage` — finding controls, reading plot fingerprints and the status line.
 
@@ -13,14 +14,25 @@ from __future__ import annotations
 import contextlib
 import os
 import re
-import socket
-import subprocess
-import sys
 import time
-from pathlib import Path
 from typing import Any
 
-REPO = Path(__file__).resolve().parents[2]
+from tests.server_harness import REPO, ServerProcess, free_port, headless_tab
+
+__all__ = [
+    "REPO",
+    "CHROMIUM",
+    "SIX_SLIDERS",
+    "ADVANCED_LABELS",
+    "ServerProcess",
+    "free_port",
+    "headless_tab",
+    "chromium_available",
+    "launch_chromium",
+    "DashboardPage",
+    "trace_hashes",
+]
+
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_FLAGS = [
     "--headless",
@@ -52,81 +64,6 @@ _UPDATE_RE = re.compile(r"\(update (\d+)\)")
 def chromium_available() -> bool:
     """Whether Debian's Chromium is installed."""
     return os.path.isfile(CHROMIUM) and os.access(CHROMIUM, os.X_OK)
-
-
-def free_port() -> int:
-    """A TCP port that was free a moment ago."""
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
-class ServerProcess:
-    """``python -m app.cli serve --port P`` with stdout/stderr captured to ``log_path``.
-
-    Parameters
-    ----------
-    log_path : Path
-        File receiving the server's output.
-    port : int, optional
-        Default: a free port.
-    timeout_s : float
-        How long to wait for the server to be ready.
-    wait_paper : bool
-        Also wait until the paper's figures (the "Paper" tab) are computed, so that this
-        background work does not overlap a measurement.
-    """
-
-    def __init__(
-        self,
-        log_path: Path,
-        port: int | None = None,
-        timeout_s: float = 60.0,
-        wait_paper: bool = False,
-    ) -> None:
-        self.port = port or free_port()
-        self.url = f"http://127.0.0.1:{self.port}"
-        self.log_path = Path(log_path)
-        self._log = open(self.log_path, "w")  # noqa: SIM115 - closed in stop()
-        env = {**os.environ, "PYTHONUNBUFFERED": "1"}
-        self.proc = subprocess.Popen(
-            [sys.executable, "-m", "app.cli", "serve", "--port", str(self.port)],
-            cwd=REPO,
-            stdout=self._log,
-            stderr=subprocess.STDOUT,
-            env=env,
-        )
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            if self.proc.poll() is not None:
-                raise RuntimeError(f"server exited early:\n{self.log_text()}")
-            text = self.log_text()
-            ready = "dashboard: http" in text and "simulation kernel ready" in text
-            if ready and (not wait_paper or "paper figures ready" in text):
-                return
-            time.sleep(0.1)
-        self.stop()
-        raise RuntimeError(f"server did not start within {timeout_s} s:\n{self.log_text()}")
-
-    @property
-    def pid(self) -> int:
-        """Process id of the server."""
-        return self.proc.pid
-
-    def log_text(self) -> str:
-        """Everything the server printed so far."""
-        return self.log_path.read_text(errors="replace")
-
-    def stop(self) -> None:
-        """Stop the server (SIGINT first, like Ctrl-C)."""
-        if self.proc.poll() is None:
-            self.proc.send_signal(2)
-            try:
-                self.proc.wait(10)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait(5)
-        self._log.close()
 
 
 def launch_chromium(playwright: Any) -> Any:
@@ -341,53 +278,3 @@ def trace_hashes(snapshot: dict[str, Any], kind: str, name: str | None = None) -
         for t in fp["traces"]
         if name is None or str(t.get("name") or "").startswith(name)
     ]
-
-
-def _camera_message() -> bytes:
-    import msgspec
-    from viser import _messages
-
-    message = _messages.ViewerCameraMessage(
-        wxyz=(1.0, 0.0, 0.0, 0.0),
-        position=(1.3, -2.7, 1.25),
-        fov=1.0,
-        near=0.01,
-        far=100.0,
-        image_height=600,
-        image_width=800,
-        look_at=(0.0, 0.0, 0.6),
-        up_direction=(0.0, 0.0, 1.0),
-    )
-    return msgspec.msgpack.encode(message.as_serializable_dict())
-
-
-def _decompressed_text(frame: bytes) -> bytes:
-    import zstandard
-
-    size = int.from_bytes(frame[8:16], "little")
-    return zstandard.ZstdDecompressor().decompress(frame[16 : 16 + size])
-
-
-def headless_tab(url: str, timeout_s: float = 30.0) -> float:
-    """Connect like a browser tab (viser websocket, no rendering), wait until the dashboard
-    reports "up to date", then disconnect. Returns the seconds it took.
-
-    The server builds the whole per-tab dashboard and runs one full recompute for it, exactly
-    as for a real tab, so connect/disconnect cycles exercise creation and release of the
-    session's state and threads.
-    """
-    import viser
-    from websockets.sync.client import connect
-
-    t0 = time.monotonic()
-    ws_url = url.replace("http://", "ws://")
-    with connect(
-        ws_url, subprotocols=[f"viser-v{viser.__version__}"], max_size=None, open_timeout=10
-    ) as ws:
-        ws.send(_camera_message())
-        deadline = t0 + timeout_s
-        while time.monotonic() < deadline:
-            frame = ws.recv(timeout=max(deadline - time.monotonic(), 0.01))
-            if isinstance(frame, bytes) and b"up to date" in _decompressed_text(frame):
-                return time.monotonic() - t0
-    raise TimeoutError(f"no 'up to date' from {url} within {timeout_s} s")

@@ -235,6 +235,10 @@ def test_bad_csv_shows_error_and_a_good_one_loads(shared_tab: DashboardPage, tmp
     upload.set_input_files(str(bad))
     text = tab.wait_status("Road CSV rejected")
     assert "header" in text and "distance_m,elevation_m" in text
+    huge = tmp_path / "huge.csv"  # used to be accepted, then the simulation "diverged"
+    huge.write_text("distance_m,elevation_m\n0,0\n1,0.01\n2,1e300\n")
+    upload.set_input_files(str(huge))
+    text = tab.wait_status("huge.csv, line 4: elevation 1e.300 m is implausible")
     time.sleep(0.3)
     assert trace_hashes(tab.snapshot(), "voltage") == trace_hashes(before, "voltage")
     good = tmp_path / "bumps.csv"

@@ -191,6 +191,18 @@ BAD_SCENARIOS = {
         json.dumps({"format": "emd-suspension-lab/scenario", "version": 1, "params": {"R": 40}}),
         "R [Ω] = 40 is out of range",
     ),
+    "deep.json": ("[" * 100_000, "nested too deeply"),  # used to log a RecursionError
+    "huge_road.json": (
+        json.dumps(
+            {
+                "format": "emd-suspension-lab/scenario",
+                "version": 1,
+                "road": "profile",
+                "profile": {"axis": "distance", "x": [0, 1, 2], "elevation_m": [0, 0, 1e300]},
+            }
+        ),
+        "sample 2: elevation 1e+300 m is implausible",
+    ),
 }
 
 

@@ -14,7 +14,7 @@ import pytest
 
 from app.cli.main import build_parser
 from app.dashboard.server import PortInUseError, check_port_free
-from tests.browser.harness import REPO, ServerProcess, free_port, headless_tab
+from tests.server_harness import REPO, HeadlessTab, ServerProcess, free_port, headless_tab
 
 
 def test_serve_defaults_to_localhost_8080() -> None:
@@ -87,3 +87,26 @@ def test_connect_disconnect_cycles_release_threads_and_memory(server: ServerProc
 def test_free_port_helper() -> None:
     port = free_port()
     check_port_free("127.0.0.1", port)
+
+
+def _bode_magnitudes(tab: HeadlessTab) -> list[str]:
+    """The encoded magnitude data of the Bode plot's traces, as the server sent them."""
+    return [str(t["y"]) for t in tab.figures["bode"]["data"] if t.get("yaxis") == "y"]
+
+
+def test_headless_smoke_a_slider_change_flows_to_the_plots(server: ServerProcess) -> None:
+    """No Chromium: a tab over viser's websocket gets the dashboard, its first result, and a
+    new result (status and Bode plot) after it moves a slider, as the page would."""
+    with HeadlessTab(server.url) as tab:
+        tab.wait_status("up to date")
+        first = tab.update_number()
+        assert {"bode", "psd", "voltage"} <= set(tab.figures)
+        assert tab.figures["bode"]["layout"]["meta"]["gen"] == first
+        before = _bode_magnitudes(tab)
+        tab.set_value("R [Ω]", 8.0)
+        tab.wait_status("up to date", after=first)
+        assert tab.figures["bode"]["layout"]["meta"]["gen"] == tab.update_number()
+        assert _bode_magnitudes(tab) != before, "R moves the Bode plot"
+        tab.set_value("R [Ω]", 100.0)  # outside the slider's 0.5 … 30 Ω
+        text = tab.wait_status(r"R \[Ω\] = 100 is out of range", after=tab.update_number())
+        assert "last valid state" in text

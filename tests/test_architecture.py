@@ -1,0 +1,152 @@
+"""The structure the code promises, read from its source with ``ast``.
+
+* no import cycle anywhere in ``model/`` and ``app/`` (module-level imports, as Python runs
+  them: ``from pkg import sub`` imports the module ``pkg.sub``, every import also runs its
+  parent packages);
+* imports at module level: at most three inside functions, each with its reason in a comment;
+* ``model/`` imports no GUI, plotting or distributed-engine library;
+* no module over 450 lines.
+"""
+
+from __future__ import annotations
+
+import ast
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+PACKAGES = ("model", "app")
+MAX_LINES = 450
+MAX_FUNCTION_IMPORTS = 3
+UI_OR_ENGINE = ("viser", "plotly", "matplotlib", "dask", "distributed", "tqdm", "pymoo")
+
+
+def _modules() -> dict[str, Path]:
+    out = {}
+    for package in PACKAGES:
+        for path in sorted((REPO / package).rglob("*.py")):
+            parts = path.relative_to(REPO).with_suffix("").parts
+            name = ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+            out[name] = path
+    return out
+
+
+MODULES = _modules()
+
+
+def _resolve(node: ast.Import | ast.ImportFrom, here: str) -> Iterator[str]:
+    """Module names of ours an import statement runs (without their parents)."""
+    if isinstance(node, ast.Import):
+        for alias in node.names:
+            yield alias.name
+        return
+    base = node.module or ""
+    if node.level:  # relative import
+        package = here if MODULES[here].name == "__init__.py" else here.rpartition(".")[0]
+        for _ in range(node.level - 1):
+            package = package.rpartition(".")[0]
+        base = f"{package}.{base}" if base else package
+    yield base
+    for alias in node.names:
+        if f"{base}.{alias.name}" in MODULES:
+            yield f"{base}.{alias.name}"
+
+
+def _with_parents(name: str) -> Iterator[str]:
+    parts = name.split(".")
+    for k in range(1, len(parts) + 1):
+        yield ".".join(parts[:k])
+
+
+def _function_imports(tree: ast.Module) -> Iterator[ast.Import | ast.ImportFrom]:
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            for inner in ast.walk(node):
+                if isinstance(inner, (ast.Import, ast.ImportFrom)):
+                    yield inner
+
+
+def _graph() -> dict[str, set[str]]:
+    graph: dict[str, set[str]] = {name: set() for name in MODULES}
+    for name, path in MODULES.items():
+        tree = ast.parse(path.read_text(), filename=str(path))
+        nested = {id(n) for n in _function_imports(tree)}
+        for node in ast.walk(tree):
+            if isinstance(node, (ast.Import, ast.ImportFrom)) and id(node) not in nested:
+                for target in _resolve(node, name):
+                    graph[name] |= {m for m in _with_parents(target) if m in MODULES} - {name}
+    return graph
+
+
+def find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
+    """One import cycle of ``graph`` (as a path that ends where it starts), or None."""
+    state: dict[str, int] = {}  # 1: on the current path, 2: done
+    path: list[str] = []
+
+    def visit(node: str) -> list[str] | None:
+        state[node] = 1
+        path.append(node)
+        for nxt in sorted(graph[node]):
+            if state.get(nxt) == 1:
+                return [*path[path.index(nxt) :], nxt]
+            if nxt not in state and (found := visit(nxt)):
+                return found
+        path.pop()
+        state[node] = 2
+        return None
+
+    for start in sorted(graph):
+        if start not in state and (found := visit(start)):
+            return found
+    return None
+
+
+def test_cycle_finder_finds_a_planted_cycle() -> None:
+    assert find_cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": set()}) == ["a", "b", "c", "a"]
+    assert find_cycle({"a": {"b"}, "b": set()}) is None
+
+
+def test_the_graph_sees_the_known_edges() -> None:
+    graph = _graph()
+    assert "model.simulation" in graph["model.scenario"]
+    assert "app.cli.freq" in graph["app.cli.main"]  # `from app.cli import freq`
+    assert "app.dashboard.session" in graph["app.dashboard.server"]
+
+
+def test_no_import_cycle_in_model_and_app() -> None:
+    cycle = find_cycle(_graph())
+    assert cycle is None, "import cycle: " + " → ".join(cycle or [])
+
+
+def test_imports_inside_functions_are_few_and_say_why() -> None:
+    found = []
+    for name, path in MODULES.items():
+        lines = path.read_text().splitlines()
+        for node in _function_imports(ast.parse(path.read_text())):
+            reason = "#" in lines[node.lineno - 1] or lines[node.lineno - 2].strip().startswith("#")
+            found.append((name, node.lineno, reason))
+    assert len(found) <= MAX_FUNCTION_IMPORTS, f"imports inside functions: {found}"
+    assert all(reason for _, _, reason in found), (
+        f"an import inside a function without a reason: {found}"
+    )
+
+
+@pytest.mark.parametrize("name", sorted(n for n in MODULES if n.startswith("model")))
+def test_model_imports_no_gui_plotting_or_engine(name: str) -> None:
+    tree = ast.parse(MODULES[name].read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            roots = [a.name.split(".")[0] for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+            roots = [node.module.split(".")[0]]
+        else:
+            continue
+        assert not set(roots) & set(UI_OR_ENGINE), f"{name} imports {roots}"
+
+
+@pytest.mark.parametrize("name", sorted(MODULES))
+def test_no_module_over_450_lines(name: str) -> None:
+    n = len(MODULES[name].read_text().splitlines())
+    assert n <= MAX_LINES, f"{name}: {n} lines"
