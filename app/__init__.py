@@ -1,8 +1,10 @@
-"""The user interfaces of EMD Suspension Lab, in three rooms that share only `plots.py`:
+"""The user interfaces of EMD Suspension Lab, in three rooms on top of :mod:`model`:
 
-* :mod:`app.cli` — the `emd-lab` command;
-* :mod:`app.dashboard` — the browser dashboard (`emd-lab serve`);
-* :mod:`app.paper` — the paper's figures and claims report (`emd-lab reproduce`, Paper tab).
+* :mod:`app.cli` — the ``emd-lab`` command (``serve`` starts the dashboard);
+* :mod:`app.dashboard` — the browser dashboard, one session per tab;
+* :mod:`app.paper` — the paper's figures and claims report (``emd-lab reproduce``, the
+  dashboard's Paper tab).
 
-The physics lives in :mod:`model`; nothing here computes it.
+``plots.py`` is the plotly plumbing the dashboard and the paper figures share. Nothing here
+computes physics: every number comes from :mod:`model`.
 """
