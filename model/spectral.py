@@ -142,26 +142,27 @@ def psd_peaks(
     f = fm.peak_grid(params, R, Li)
     log_f = np.log(f)
     evaluate = fm.evaluator(params, R, Li)
-    responses = evaluate(2j * np.pi * f)
-    road_psd = road.psd_omega(2.0 * np.pi * f, speed_m_s)
+    _, h2, h3 = evaluate(2j * np.pi * f)
+    psd = np.stack([np.abs(h2) ** 2, np.abs(h3) ** 2]) * road.psd_omega(2.0 * np.pi * f, speed_m_s)
+    k = np.clip(np.argmax(psd, axis=-1), 1, psd.shape[-1] - 2)[..., None]
+    grid = np.broadcast_to(log_f, psd.shape)
+
+    def log_psd(x: NDArray[np.float64]) -> NDArray[np.float64]:
+        """ln G_Zsu (row 0) and ln G_Zug (row 1) at ln f = ``x``, both refined at once."""
+        omega = 2.0 * np.pi * np.exp(x)
+        _, h2, h3 = evaluate(1j * omega)
+        h = np.stack([h2[0], h3[1]])
+        return np.log(np.abs(h) ** 2 * road.psd_omega(omega, speed_m_s))
+
+    x_peak, y_peak = _refine_peak(
+        np.take_along_axis(grid, k - 1, -1)[..., 0],
+        np.take_along_axis(grid, k + 1, -1)[..., 0],
+        log_psd,
+    )
     out: dict[str, NDArray[np.float64]] = {}
-    for key, index in (("suspension_travel", 1), ("tyre_deflection", 2)):
-        psd = np.abs(responses[index]) ** 2 * road_psd
-        k = np.clip(np.argmax(psd, axis=-1), 1, psd.shape[-1] - 2)[..., None]
-        grid = np.broadcast_to(log_f, psd.shape)
-
-        def log_psd(x: NDArray[np.float64], index: int = index) -> NDArray[np.float64]:
-            omega = 2.0 * np.pi * np.exp(x)
-            h = evaluate(1j * omega)[index]
-            return np.log(np.abs(h) ** 2 * road.psd_omega(omega, speed_m_s))
-
-        x_peak, y_peak = _refine_peak(
-            np.take_along_axis(grid, k - 1, -1)[..., 0],
-            np.take_along_axis(grid, k + 1, -1)[..., 0],
-            log_psd,
-        )
-        out[f"max_psd_{key}"] = np.exp(y_peak)
-        out[f"peak_freq_{key}_hz"] = np.exp(x_peak)
+    for row, key in enumerate(("suspension_travel", "tyre_deflection")):
+        out[f"max_psd_{key}"] = np.exp(y_peak[row])
+        out[f"peak_freq_{key}_hz"] = np.exp(x_peak[row])
     return out
 
 
