@@ -15,7 +15,7 @@ Welch window averages H over its main lobe, which lowers γ² and biases Ĥ even
 Processing, the same linear filters on z_g and on every output (so they cancel from Ĥ and γ²):
 
 * like ``model.sim_metrics.welch_psds`` the record is decimated to ≥ 500 Hz with an FIR
-  anti-alias filter, so a 10 s run costs a few milliseconds;
+  anti-alias filter (model/decimation.py), so a 10 s run costs a few milliseconds;
 * then pre-whitened by a first difference: the road spectrum falls as f⁻², and without it the
   window's leakage carries the strong long waves into the bins above them (the worst |Ĥ| error
   where γ² > 0.95 on 60 s ISO C runs drops from 6.5 % to 4.6 % over eight seeds, 8 s segments).
@@ -29,19 +29,12 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import signal
 
+from model.decimation import decimate_for_spectra
 from model.sim_metrics import settle_index
 from model.simulation import SimulationResult
 
-__all__ = [
-    "EstimatedResponse",
-    "estimate_response",
-    "default_segment_s",
-    "decimated_record",
-    "MIN_SAMPLE_RATE_HZ",
-]
+__all__ = ["EstimatedResponse", "estimate_response", "default_segment_s"]
 
-MIN_SAMPLE_RATE_HZ = 500.0
-"""The record is decimated by the largest integer factor that keeps at least this rate [Hz]."""
 MAX_SEGMENT_S = 8.0
 MIN_SEGMENTS = 8
 
@@ -71,35 +64,6 @@ class EstimatedResponse:
     coherence1: NDArray[np.float64]
     coherence2: NDArray[np.float64]
     coherence3: NDArray[np.float64]
-
-
-def decimated_record(
-    result: SimulationResult, series: list[NDArray[np.float64]], settle_s: float
-) -> tuple[NDArray[np.float64], float]:
-    """``series`` (time histories of ``result``) after ``settle_s``, decimated to ≥ 500 Hz.
-
-    Parameters
-    ----------
-    result : SimulationResult
-        The run the series belong to (its time axis and step).
-    series : list of ndarray
-        Histories sampled like ``result.time_s``.
-    settle_s : float
-        Settling time excluded from the start [s] (see ``model.sim_metrics.settle_index``).
-
-    Returns
-    -------
-    (array, fs_hz)
-        The series stacked, shape (len(series), n), and their sample rate [Hz]. The decimation
-        is ``scipy.signal.decimate`` (FIR, zero phase) by ⌊fs/500 Hz⌋.
-    """
-    k = settle_index(result, settle_s)
-    fs = 1.0 / result.time_step_s
-    q = max(int(fs // MIN_SAMPLE_RATE_HZ), 1)
-    stacked = np.stack([x[k:] for x in series])
-    if q > 1:
-        stacked = signal.decimate(stacked, q, ftype="fir", axis=-1, zero_phase=True)
-    return stacked, fs / q
 
 
 def default_segment_s(record_s: float) -> float:
@@ -139,10 +103,10 @@ def estimate_response(
     """
     if segment_s is not None and not (np.isfinite(segment_s) and segment_s > 0):
         raise ValueError(f"segment = {segment_s!r} s is out of range: allowed > 0")
-    series, fs = decimated_record(
-        result,
+    series, fs = decimate_for_spectra(
         [result.zg_m, result.body_acc_m_s2, result.suspension_travel_m, result.tyre_deflection_m],
-        settle_s,
+        result.time_step_s,
+        settle_index(result, settle_s),
     )
     series = np.diff(series, axis=-1)  # pre-whitening (module docstring)
     seg = default_segment_s(series.shape[-1] / fs) if segment_s is None else segment_s

@@ -16,6 +16,7 @@ import pytest
 from scipy import signal, stats
 
 from model.controllers import controller_from_name
+from model.decimation import decimate_for_spectra
 from model.estimate import default_segment_s, estimate_response
 from model.params import SuspensionParams
 from model.road import road_spectrum
@@ -126,6 +127,23 @@ def test_frequency_grid_and_segment_choice() -> None:
             estimate_response(res, segment_s=bad)
     with pytest.raises(ValueError, match="settle"):
         estimate_response(res, settle_s=9.8)
+
+
+@pytest.mark.parametrize(
+    ("h", "rate"), [(2e-4, 500.0), (1e-3, 500.0), (1e-4, 500.0), (3e-4, 555.56), (2.5e-3, 400.0)]
+)
+def test_decimation_keeps_at_least_500_hz_and_the_signal(h: float, rate: float) -> None:
+    """By ⌊fs/500 Hz⌋: 5 kHz → 500 Hz, 3.33 kHz → 556 Hz; a 400 Hz record is left as it is."""
+    t = np.arange(20_000) * h
+    tone = np.sin(2 * np.pi * 10.0 * t)
+    out, fs = decimate_for_spectra([tone, 2 * tone], h, start=100)
+    assert fs == pytest.approx(rate, rel=1e-4)
+    q = round(1 / (h * fs))
+    expected = tone[100::q]
+    assert out.shape == (2, expected.size)
+    inner = slice(50, -50)  # away from the filter's edge effects
+    np.testing.assert_allclose(out[0, inner], expected[inner], atol=2e-3)
+    np.testing.assert_allclose(out[1], 2 * out[0], rtol=1e-12)
 
 
 # --------------------------------------------------------------------------- simulated runs
