@@ -5,8 +5,9 @@ References never come from ``model.transfer_modified`` itself:
 * a 7-state state-space model written from the equations of motion of MODEL.md §3 with the
   circuit of Eq. 4 (states z_s, z_EMD, z_u, their velocities, i; the inertia I_e couples z̈_s
   and z̈_EMD through the mass matrix [[m_s + I_e, −I_e], [−I_e, m_EMD + I_e]]);
-* the 3×3 Laplace-domain system of MODEL.md §2b solved in exact rational arithmetic;
-* its Q-multiplied determinant built with ``np.polymul`` (the cancellation of Q²);
+* the 3×3 Laplace-domain system of MODEL.md §2b solved in exact rational arithmetic, and its
+  Q-multiplied determinant and Cramer numerators as exact polynomials (the cancellation of Q²,
+  the absence of any other common factor), with ``tests/exact_arithmetic.py``;
 * the limit k_a → ∞ against Section 2's model (model/transfer.py, itself tested against its
   own state space in tests/test_transfer.py).
 """
@@ -26,6 +27,15 @@ from model.transfer_modified import (
     modified_frequency_response,
     modified_polynomials,
     modified_transfer_functions,
+)
+from tests.exact_arithmetic import (
+    Poly,
+    add,
+    divmod_poly,
+    gcd_degree,
+    mul,
+    scale,
+    solve_exact,
 )
 
 # Parameter sets: the defaults, the corners of the dashboard's slider ranges (k_a 2e4–2e6 N/m,
@@ -100,20 +110,6 @@ def modified_modes(p: SuspensionParams) -> tuple[np.ndarray, np.ndarray]:
 
 
 # --------------------------------------------------------------------------- exact solution
-def _solve_exact(matrix: list[list[Fraction]], rhs: list[Fraction]) -> list[Fraction]:
-    """Gauss–Jordan elimination in rational arithmetic (no rounding at all)."""
-    n = len(rhs)
-    m = [[*row, r] for row, r in zip(matrix, rhs, strict=True)]
-    for col in range(n):
-        pivot = next(k for k in range(col, n) if m[k][col] != 0)
-        m[col], m[pivot] = m[pivot], m[col]
-        for k in range(n):
-            if k != col and m[k][col] != 0:
-                factor = m[k][col] / m[col][col]
-                m[k] = [x - factor * y for x, y in zip(m[k], m[col], strict=True)]
-    return [m[k][n] / m[k][k] for k in range(n)]
-
-
 def exact_response(p: SuspensionParams, freq_hz: float) -> np.ndarray:
     """[H1, H2, H3] at f from the 3×3 system of MODEL.md §2b solved exactly, then rounded.
 
@@ -134,7 +130,7 @@ def exact_response(p: SuspensionParams, freq_hz: float) -> np.ndarray:
     ]
     im = [[c_im, -c_im, 0], [-c_im, c_im, 0], [0, 0, 0]]
     big = [re[i] + [-x for x in im[i]] for i in range(3)] + [im[i] + re[i] for i in range(3)]
-    z = _solve_exact(big, [Fraction(0), Fraction(0), kt, Fraction(0), Fraction(0), Fraction(0)])
+    z = solve_exact(big, [Fraction(0), Fraction(0), kt, Fraction(0), Fraction(0), Fraction(0)])
     zs, zu = (z[0], z[3]), (z[2], z[5])
     h1 = (-(w**2) * zs[0], -(w**2) * zs[1])
     h2 = (zs[0] - zu[0], zs[1] - zu[1])
@@ -207,54 +203,6 @@ def test_rejects_bad_grid(bad: list) -> None:
 
 
 # --------------------------------------------------------------------------- order 7
-# Exact polynomial arithmetic (lists of Fractions, highest power first).
-Poly = list[Fraction]
-
-
-def _trim(a: Poly) -> Poly:
-    k = next((i for i, c in enumerate(a) if c != 0), len(a))
-    return a[k:] or [Fraction(0)]
-
-
-def _add(a: Poly, b: Poly) -> Poly:
-    n = max(len(a), len(b))
-    a = [Fraction(0)] * (n - len(a)) + a
-    b = [Fraction(0)] * (n - len(b)) + b
-    return _trim([x + y for x, y in zip(a, b, strict=True)])
-
-
-def _scale(a: Poly, k: Fraction | int) -> Poly:
-    return _trim([k * x for x in a])
-
-
-def _mul(a: Poly, b: Poly) -> Poly:
-    out = [Fraction(0)] * (len(a) + len(b) - 1)
-    for i, x in enumerate(a):
-        for j, y in enumerate(b):
-            out[i + j] += x * y
-    return _trim(out)
-
-
-def _divmod(a: Poly, b: Poly) -> tuple[Poly, Poly]:
-    """Long division a = q b + r, exact (the leading term cancels exactly at every step)."""
-    rest, b = _trim(a), _trim(b)
-    quotient: Poly = []
-    while len(rest) >= len(b):
-        k = rest[0] / b[0]
-        quotient.append(k)
-        padded = b + [Fraction(0)] * (len(rest) - len(b))
-        rest = [r - k * y for r, y in zip(rest, padded, strict=True)][1:]
-    return _trim(quotient or [Fraction(0)]), _trim(rest or [Fraction(0)])
-
-
-def _gcd_degree(a: Poly, b: Poly) -> int:
-    """Degree of gcd(a, b) by Euclid's algorithm, exact."""
-    a, b = _trim(a), _trim(b)
-    while any(b):
-        a, b = b, _divmod(a, b)[1]
-    return len(a) - 1
-
-
 def exact_transfer_polynomials(p: SuspensionParams) -> tuple[Poly, Poly, Poly, Poly, Poly]:
     """(Q, det, N1, N2, N3) of MODEL.md §2b in exact arithmetic, by Cramer's rule.
 
@@ -268,30 +216,30 @@ def exact_transfer_polynomials(p: SuspensionParams) -> tuple[Poly, Poly, Poly, P
     q = {k: Fraction(v) for k, v in p.as_dict().items()}
     zero = Fraction(0)
     qq = [q["Li"], q["R"]]
-    pp = _add([q["phi"] ** 2, zero], _mul([q["Ie"], q["ce"], zero], qq))
+    pp = add([q["phi"] ** 2, zero], mul([q["Ie"], q["ce"], zero], qq))
     a = [q["ms"], zero, q["ks"]]
     b = [q["m_emd"], zero, q["ka"]]
     c = [q["mu"], zero, q["ks"] + q["ka"] + q["kt"]]
     m = [
-        [_add(_mul(a, qq), pp), _scale(pp, -1), _scale(qq, -q["ks"])],
-        [_scale(pp, -1), _add(_mul(b, qq), pp), _scale(qq, -q["ka"])],
-        [_scale(qq, -q["ks"]), _scale(qq, -q["ka"]), _mul(c, qq)],
+        [add(mul(a, qq), pp), scale(pp, -1), scale(qq, -q["ks"])],
+        [scale(pp, -1), add(mul(b, qq), pp), scale(qq, -q["ka"])],
+        [scale(qq, -q["ks"]), scale(qq, -q["ka"]), mul(c, qq)],
     ]
 
     def det3(mat: list[list[Poly]]) -> Poly:
         total = [zero]
         for j, sign in ((0, 1), (1, -1), (2, 1)):
             rows = [[mat[r][k] for k in range(3) if k != j] for r in (1, 2)]
-            minor = _add(_mul(rows[0][0], rows[1][1]), _scale(_mul(rows[0][1], rows[1][0]), -1))
-            total = _add(total, _scale(_mul(mat[0][j], minor), sign))
+            minor = add(mul(rows[0][0], rows[1][1]), scale(mul(rows[0][1], rows[1][0]), -1))
+            total = add(total, scale(mul(mat[0][j], minor), sign))
         return total
 
-    rhs = [[zero], [zero], _scale(qq, q["kt"])]
+    rhs = [[zero], [zero], scale(qq, q["kt"])]
     det = det3(m)
     det_s = det3([[rhs[r], m[r][1], m[r][2]] for r in range(3)])
     det_u = det3([[m[r][0], m[r][1], rhs[r]] for r in range(3)])
-    n1 = _mul([Fraction(1), zero, zero], det_s)
-    return qq, det, n1, _add(det_s, _scale(det_u, -1)), _add(det_u, _scale(det, -1))
+    n1 = mul([Fraction(1), zero, zero], det_s)
+    return qq, det, n1, add(det_s, scale(det_u, -1)), add(det_u, scale(det, -1))
 
 
 @pytest.mark.parametrize("name", ["defaults", "soft ka, heavy emd, R=30", "stiff"])
@@ -302,19 +250,29 @@ def test_q_squared_cancels_exactly_and_the_rest_is_coprime(name: str) -> None:
     """
     p = params_for(name)
     qq, det, *nums = exact_transfer_polynomials(p)
-    q2 = _mul(qq, qq)
-    den, rest = _divmod(det, q2)
+    q2 = mul(qq, qq)
+    den, rest = divmod_poly(det, q2)
     assert not any(rest)
     assert len(det) - 1 == 9 and len(den) - 1 == MODIFIED_ORDER == 7
     poly = modified_polynomials(p)
     scale = float(den[0]) / poly.den[0]
     np.testing.assert_allclose([float(c) for c in den], poly.den * scale, rtol=1e-13)
     for num, got in zip(nums, (poly.num_h1, poly.num_h2, poly.num_h3), strict=True):
-        reduced, rest = _divmod(num, q2)
+        reduced, rest = divmod_poly(num, q2)
         assert not any(rest)
-        assert _gcd_degree(den, reduced) == 0
+        assert gcd_degree(den, reduced) == 0
         expected = np.array([float(c) for c in reduced]) / scale
         np.testing.assert_allclose(np.trim_zeros(got, "f"), expected, rtol=1e-13)
+
+
+def test_exact_gcd_sees_a_common_factor() -> None:
+    one = Fraction(1)
+    a = mul([one, -one], [one, -2 * one])  # (s − 1)(s − 2)
+    b = mul([one, -one], [one, 3 * one])  # (s − 1)(s + 3)
+    assert gcd_degree(a, b) == 1
+    assert gcd_degree(a, mul(b, [one, 5 * one])) == 1
+    assert gcd_degree(a, [one, 7 * one]) == 0
+    assert divmod_poly(mul(a, b), a) == (b, [Fraction(0)])
 
 
 def test_order_drops_when_body_and_emd_mass_are_tuned_alike() -> None:
@@ -324,10 +282,10 @@ def test_order_drops_when_body_and_emd_mass_are_tuned_alike() -> None:
     """
     p = SuspensionParams(ms=400.0, ks=20000.0, m_emd=10.0, ka=500.0)
     qq, det, *nums = exact_transfer_polynomials(p)
-    den, _ = _divmod(det, _mul(qq, qq))
+    den, _ = divmod_poly(det, mul(qq, qq))
     for num in nums:
-        reduced, _ = _divmod(num, _mul(qq, qq))
-        assert _gcd_degree(den, reduced) == 3
+        reduced, _ = divmod_poly(num, mul(qq, qq))
+        assert gcd_degree(den, reduced) == 3
 
 
 @pytest.mark.parametrize("name", PARAM_SETS)
