@@ -9,9 +9,11 @@ Two kinds:
   model (MODEL.md §2b) has modes damped only through the EMD: with c_e = 0 and a heavy EMD
   mass on a soft k_a the wheel hop is damped to ζ ≈ 1e-6, a resonance 1e-6 wide in ln f
   that no fixed grid resolves. Around each such feature, centred on its natural frequency
-  |p|/2π with half-width ζ = −Re p/|p| (in ln f), the adapted RI quadrature puts breakpoints
-  at geometrically graded offsets from ζ/2 out to 1 (ratio ≤ 3.6) and integrates every panel
-  by 8-point Gauss–Legendre; the peak grid adds 9 samples within ±2ζ of each mode.
+  |p|/2π with half-width ζ = −Re p/|p| (in ln f), the adapted RI quadrature puts 12
+  breakpoints a side at geometrically graded offsets from ζ/2 out to 1 (ratio (2/ζ)^(1/11):
+  2.0 at ζ = 1e-3, 3.7 at ζ = 1e-6) and integrates every panel by 8-point Gauss–Legendre; the
+  peak grid adds 9 samples within ±2ζ of each mode. Measured against scipy.quad split at the
+  modes: RI to 5e-9 over the corners of the slider ranges (ζ ≥ 1.1e-6), 2e-7 at ζ = 3e-8.
 
 Shapes: a fixed grid is 1-D; an adapted grid has the leading (sweep) axes of the polynomial
 coefficients it was built from. Its size is fixed for a model, whatever the parameters.
