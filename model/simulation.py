@@ -14,17 +14,23 @@ that still flows against the rectified polarity (it lags v by about L_i/R) circu
 R alone, as in dissipation mode. Without that condition E would fall below zero whenever
 L_i/R is long compared with a velocity half-period (e.g. L_i = 50 mH, R = 0.5 Ω).
 
-Integration scheme — exponential time differencing RK4 (Cox & Matthews 2002) on a fixed step:
+Integration scheme (compiled loop in :mod:`model.sim_kernel`) — exponential time differencing
+RK4 (Cox & Matthews 2002) on a fixed output grid t = k·h, restarted at every switch:
 
 * the coil current has the stiff linear term −(R/L_i) i (R/L_i reaches 6·10⁴ s⁻¹ over the
   dashboard's slider range); ETDRK4 integrates it exactly, so the step is not bound by L_i/R and
-  the quasi-static limit i → (Φ v − E)/R is reproduced for any R/L_i·h;
-* every other state has no stiff linear part and ETDRK4 reduces to the classical RK4 there;
-* R(t) and the circuit mode are sampled at the start of each step and held over it (a
-  controller running at 1/h, 5 kHz by default), so the right-hand side is smooth inside every
-  step. Should the current cross zero inside a regenerating step, E is kept from falling (the
-  rectifier never discharges the capacitor). Evaluating the mode at every stage instead was
-  tried: it puts the discontinuity inside the step and the energy balance got worse.
+  the quasi-static limit i → (Φ v − E)/R is reproduced for any R/L_i·h; every other state has
+  no stiff linear part and ETDRK4 reduces to the classical RK4 there;
+* the controller's branch and the circuit mode are held over a step only up to the next switch
+  (:mod:`model.switching`): after each step the discrete state is evaluated at its end; where
+  it changed, the earliest zero of the switching functions (ż_s, ż_u, ż_su; ż_s and the clips
+  of R_c ż_s/ż_su at R_min, R_max; ż_sE, Φ ż_sE ∓ E and i) is found on the step's cubic Hermite
+  interpolant, the step is retaken up to that instant and continued from there in the new
+  state. Between the skyhook law's clips R = R_c ż_s/ż_su is evaluated at every stage (the
+  exactly integrated part uses R at the step start, renewed when R drifts 2 % from it), so the
+  right-hand side is smooth inside every (sub-)step. After ``MAX_SWITCHES_PER_STEP`` switches in
+  one step (sliding along a switching surface) the state is held to the step's end. E is never
+  allowed to fall (the rectifier never discharges the capacitor);
 * the step, 2·10⁻⁴ s, resolves the fastest mechanical mode of the slider range (EMD mass on
   k_a = 2·10⁶ N/m, ~70 Hz) and road content up to 2.83 cycles/m at 150 km/h (118 Hz) with
   ≥ 40 steps per period. For the switching controllers it is shortened to at most the coil
@@ -44,12 +50,13 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
-from model.controllers import PASSIVE, Controller, controller_resistance
+from model import sim_kernel
+from model.controllers import CONTROLLER_NAMES, PASSIVE, Controller, controller_from_name
 from model.params import SuspensionParams
 from model.road_profile import RoadProfile, RoadProfileError
+from model.sim_kernel import switching_functions
 
 __all__ = [
     "SimulationResult",
@@ -64,135 +71,8 @@ __all__ = [
 DEFAULT_TIME_STEP_S = 2e-4
 MIN_TIME_STEP_S = 1e-5
 MAX_DURATION_S = 600.0
-
-# Columns of the kernel's output array.
-_ZS, _ZE, _ZU, _VS, _VE, _VU, _I, _E, _WM, _WR, _WF, _AS, _R, _MODE = range(14)
-_N_STATE = 11
-_N_OUT = 14
-
-
-@njit(cache=True)
-def _phi_functions(z: float) -> tuple[float, float, float]:
-    """φ1(z), φ2(z), φ3(z) of exponential integrators, accurate also for small |z|."""
-    if abs(z) < 0.2:
-        # Taylor series: φk(z) = Σ z^j / (j + k)!
-        p1 = 0.0
-        p2 = 0.0
-        p3 = 0.0
-        term = 1.0
-        fact1, fact2, fact3 = 1.0, 2.0, 6.0
-        for j in range(12):
-            p1 += term / fact1
-            p2 += term / fact2
-            p3 += term / fact3
-            term *= z
-            fact1 *= j + 2
-            fact2 *= j + 3
-            fact3 *= j + 4
-        return p1, p2, p3
-    ez = math.exp(z)
-    p1 = (ez - 1.0) / z
-    p2 = (ez - 1.0 - z) / (z * z)
-    p3 = (ez - 1.0 - z - 0.5 * z * z) / (z * z * z)
-    return p1, p2, p3
-
-
-@njit(cache=True)
-def _circuit_mode(v: float, i: float, e: float, phi: float) -> tuple[float, float]:
-    """(m, sgn v): m = 1 in regeneration (Φ|v| ≥ E and i·sgn v ≥ 0, Eq. 15), else 0 (Eq. 16)."""
-    # i·sgn(v) ≥ 0: the rectifier's diodes block a current that still flows against sgn(v).
-    sgn = 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
-    mode = 1.0 if (phi * abs(v) >= e and i * sgn >= 0.0) else 0.0
-    return mode, sgn
-
-
-@njit(cache=True)
-def _derivatives(y, zg, r, mode, sgn, c, dy):  # pragma: no cover - compiled
-    """Right-hand side without the coil's linear term −(R/L) i (handled exactly).
-
-    R, the circuit mode and sgn(v) are held over the step by the caller.
-    """
-    ms, me, mu, ks, ka, kt, phi, ie, ce, li, ccap = (
-        c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10],
-    )  # fmt: skip
-    zs, ze, zu, vs, ve, vu, i, e = y[0], y[1], y[2], y[3], y[4], y[5], y[6], y[7]
-    v = vs - ve
-    fs = -ks * (zs - zu) - phi * i - ce * v
-    fe = -ka * (ze - zu) + phi * i + ce * v
-    det = ms * me + ie * (ms + me)
-    acc_s = ((me + ie) * fs + ie * fe) / det
-    acc_e = (ie * fs + (ms + ie) * fe) / det
-    dy[0] = vs
-    dy[1] = ve
-    dy[2] = vu
-    dy[3] = acc_s
-    dy[4] = acc_e
-    dy[5] = (ka * (ze - zu) + ks * (zs - zu) - kt * (zu - zg)) / mu
-    dy[6] = (phi * v - mode * e * sgn) / li
-    dy[7] = mode * i * sgn / ccap
-    dy[8] = phi * i * v
-    dy[9] = r * i * i
-    dy[10] = ce * v * v
-    return acc_s
-
-
-@njit(cache=True, nogil=True)
-def _run(h, n_steps, zg_half, consts, kind, coeffs):  # pragma: no cover - compiled
-    """Integrate ``n_steps`` steps of size ``h``; ``zg_half`` holds z_g every h/2."""
-    out = np.zeros((_N_OUT, n_steps + 1))
-    y = np.zeros(_N_STATE)
-    ya = np.zeros(_N_STATE)
-    yb = np.zeros(_N_STATE)
-    yc = np.zeros(_N_STATE)
-    ku = np.zeros(_N_STATE)
-    ka_ = np.zeros(_N_STATE)
-    kb = np.zeros(_N_STATE)
-    kc = np.zeros(_N_STATE)
-    phi, li = consts[6], consts[9]
-    r_prev = -1.0
-    e_half = e_full = g_half = f1 = f2 = f3 = 0.0
-    for n in range(n_steps + 1):
-        vs, ve, vu, i, e = y[3], y[4], y[5], y[6], y[7]
-        v = vs - ve
-        mode, sgn = _circuit_mode(v, i, e, phi)
-        r = controller_resistance(kind, coeffs, vs, vu)
-        acc_s = _derivatives(y, zg_half[2 * n], r, mode, sgn, consts, ku)
-        for j in range(_N_STATE):
-            out[j, n] = y[j]
-        out[_AS, n] = acc_s
-        out[_R, n] = r
-        out[_MODE, n] = mode
-        if n == n_steps:
-            break
-        if r != r_prev:  # ETDRK4 (Cox-Matthews) coefficients of the coil's linear term −(R/L)
-            z = -(r / li) * h
-            e_half = math.exp(0.5 * z)
-            e_full = e_half * e_half
-            g_half = 0.5 * h * _phi_functions(0.5 * z)[0]
-            p1, p2, p3 = _phi_functions(z)
-            f1 = h * (p1 - 3.0 * p2 + 4.0 * p3)
-            f2 = h * (2.0 * p2 - 4.0 * p3)
-            f3 = h * (4.0 * p3 - p2)
-            r_prev = r
-        i0 = y[6]
-        for j in range(_N_STATE):
-            ya[j] = y[j] + 0.5 * h * ku[j]
-        ya[6] = e_half * i0 + g_half * ku[6]
-        _derivatives(ya, zg_half[2 * n + 1], r, mode, sgn, consts, ka_)
-        for j in range(_N_STATE):
-            yb[j] = y[j] + 0.5 * h * ka_[j]
-        yb[6] = e_half * i0 + g_half * ka_[6]
-        _derivatives(yb, zg_half[2 * n + 1], r, mode, sgn, consts, kb)
-        for j in range(_N_STATE):
-            yc[j] = y[j] + h * kb[j]
-        yc[6] = e_half * ya[6] + g_half * (2.0 * kb[6] - ku[6])
-        _derivatives(yc, zg_half[2 * n + 2], r, mode, sgn, consts, kc)
-        for j in range(_N_STATE):
-            y[j] += h / 6.0 * (ku[j] + 2.0 * ka_[j] + 2.0 * kb[j] + kc[j])
-        y[6] = e_full * i0 + f1 * ku[6] + f2 * (ka_[6] + kb[6]) + f3 * kc[6]
-        if y[7] < e:  # the rectifier never discharges the capacitor (i may cross 0 mid-step)
-            y[7] = e
-    return out
+# Switches located per step at most; past that (sliding, chattering) the state is held.
+MAX_SWITCHES_PER_STEP = 8
 
 
 @dataclass(frozen=True)
@@ -295,13 +175,6 @@ def road_input(profile: RoadProfile, speed_m_s: float) -> Callable[[NDArray], ND
     return zg
 
 
-def _consts(params: SuspensionParams) -> NDArray[np.float64]:
-    p = params
-    return np.array(
-        [p.ms, p.m_emd, p.mu, p.ks, p.ka, p.kt, p.phi, p.Ie, p.ce, p.Li, p.c_cap], dtype=float
-    )
-
-
 def _fastest_rates(params: SuspensionParams, r_low: float) -> tuple[float, float]:
     """(ω [rad/s], λ [1/s]): fastest oscillation and damping rate of the explicit part.
 
@@ -398,29 +271,40 @@ def simulate(
         raise ValueError(f"time_step = {time_step_s!r} s is out of range: allowed 1e-5 … 1e-3 s")
     n_steps = max(round(duration / time_step_s), 1)
     h = duration / n_steps
-    t_half = np.arange(2 * n_steps + 1) * (0.5 * h)
-    zg_half = road_input(profile, params.speed)(t_half)
-    out = _run(h, n_steps, zg_half, _consts(params), controller.kind, controller.coeff_array())
+    coeffs = controller.coeff_array()
+    x_rate = 1.0 if profile.axis == "time" else params.speed  # as RoadProfile.elevation_at
+    frame = np.array([profile.x[0], x_rate, profile.elevation_m[0]])
+    out = sim_kernel.run(
+        h,
+        n_steps,
+        sim_kernel.road_table(profile.x, profile.elevation_m),
+        frame,
+        sim_kernel.kernel_constants(params),
+        controller.kind,
+        coeffs,
+        switching_functions(controller.kind, coeffs, params.phi),
+        MAX_SWITCHES_PER_STEP,
+    )
     if not np.all(np.isfinite(out[:, -1])):
         raise FloatingPointError("the simulation diverged (non-finite state)")
-    col = out
+    col = dict(zip(sim_kernel.OUT_COLUMNS, out, strict=True))
     return SimulationResult(
-        time_s=t_half[::2],
-        zg_m=zg_half[::2],
-        zs_m=col[_ZS],
-        zemd_m=col[_ZE],
-        zu_m=col[_ZU],
-        vs_m_s=col[_VS],
-        vemd_m_s=col[_VE],
-        vu_m_s=col[_VU],
-        body_acc_m_s2=col[_AS],
-        current_a=col[_I],
-        capacitor_v=col[_E],
-        resistance_ohm=col[_R],
-        regenerating=col[_MODE] > 0.5,
-        energy_mechanical_in_j=col[_WM],
-        energy_resistor_j=col[_WR],
-        energy_friction_j=col[_WF],
+        time_s=np.arange(n_steps + 1, dtype=np.float64) * h,
+        zg_m=col["zg"],
+        zs_m=col["zs"],
+        zemd_m=col["ze"],
+        zu_m=col["zu"],
+        vs_m_s=col["vs"],
+        vemd_m_s=col["ve"],
+        vu_m_s=col["vu"],
+        body_acc_m_s2=col["acc_s"],
+        current_a=col["i"],
+        capacitor_v=col["e"],
+        resistance_ohm=col["r"],
+        regenerating=col["mode"] > 0.5,
+        energy_mechanical_in_j=col["wm"],
+        energy_resistor_j=col["wr"],
+        energy_friction_j=col["wf"],
         controller=controller.name,
         params=params,
         time_step_s=h,
@@ -429,8 +313,6 @@ def simulate(
 
 def warm_up() -> None:
     """Compile (or load from numba's cache) the simulation loop for every controller."""
-    from model.controllers import CONTROLLER_NAMES, controller_from_name
-
     params = SuspensionParams()
     profile = RoadProfile(axis="time", x=np.array([0.0, 0.1]), elevation_m=np.array([0.0, 0.01]))
     for name in CONTROLLER_NAMES:

@@ -1,8 +1,10 @@
 """Time-domain model (model/simulation.py, model/sim_metrics.py) against independent routes.
 
 * ``tests/sim_reference.py``: MODEL.md §3 written again and integrated with solve_ivp (RK45,
-  tight tolerances, max_step 5·10⁻⁵ s = h/4), controller and circuit mode evaluated
-  continuously — agreement of MST, MTD, final capacitor voltage, RI and the energies.
+  tight tolerances, max_step 5·10⁻⁵ s = h/4), the switches of controller and circuit mode
+  located as solve_ivp events — agreement of MST, MTD, final capacitor voltage, RI and the
+  energies (the converged-reference matrix over roads and parameters is in
+  tests/test_switching.py).
 * the linear limit (huge capacitor: E ≈ 0, the circuit is linear): a numpy state-space model of
   the modified suspension written here, compared with ``scipy.signal.lsim`` histories, with the
   steady-state response to a sine road (RI = |H1(jω)| |W_k(f)| A/√2) and with Welch PSDs of a
@@ -109,16 +111,12 @@ def _scalar_metrics(res) -> dict[str, float]:
     }
 
 
-# MST, MTD, E: 0.5 % (the issue's bound). RI: 2 % — the fast loop holds R over each 0.2 ms
-# step, a zero-order-hold controller; the on-off law's switching delay shows in the W_k-weighted
-# acceleration first (the difference shrinks ∝ h: 1.5 %, 0.8 %, 0.3 % at h = 200, 100, 50 µs
-# for the worst case here).
-TOLERANCES = {"MST": 5e-3, "MTD": 5e-3, "E_final": 5e-3, "RI": 2e-2}
-TOLERANCES.update({"W_mech": 1e-2, "W_R": 1e-2, "W_fric": 1e-2})
-
-
-# Known excess over the issue's 0.5 % at the default step (see test_known_excess_* below).
-KNOWN_EXCESS = {("small-cap", "hybrid"): {"MTD": 1e-2}}
+# Every metric within 0.5 % (the issue's bound). With the switches located inside the step
+# the differences seen are ≤ 2·10⁻⁵ (skyhook and hybrid with c_cap = 0.05 F; ≤ 2·10⁻⁶ for
+# the rest); with R and the mode held over each 0.2 ms step they were up to 1.5 % (RI) and
+# 0.68 % (MTD, small-cap hybrid).
+TOLERANCES = {"MST": 5e-3, "MTD": 5e-3, "E_final": 5e-3, "RI": 5e-3}
+TOLERANCES.update({"W_mech": 5e-3, "W_R": 5e-3, "W_fric": 5e-3})
 
 
 @pytest.mark.parametrize(("set_name", "controller"), AGREEMENT_CASES, ids=AGREEMENT_IDS)
@@ -126,31 +124,31 @@ def test_metrics_agree_with_reference(agreement, set_name: str, controller: str)
     fast, ref = agreement(set_name, controller)
     mf, mr = _scalar_metrics(fast), _scalar_metrics(ref)
     errors = {k: relative_error(mf[k], mr[k]) for k in mf}
-    tol = {**TOLERANCES, **KNOWN_EXCESS.get((set_name, controller), {})}
-    bad = {k: f"{e:.2e}" for k, e in errors.items() if not e <= tol[k]}
+    bad = {k: f"{e:.2e}" for k, e in errors.items() if not e <= TOLERANCES[k]}
     assert not bad, f"relative errors over tolerance: {bad}"
     # The run is not trivial: the capacitor charged, and regeneration is not the only mode.
     assert mr["E_final"] > 0.1
     assert 0.0 < np.mean(ref.regenerating) < 1.0
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="zero-order hold of R and of the circuit mode over each 0.2 ms step: MTD of the "
-    "on-off hybrid law with c_cap = 0.05 F is 0.68 % off the continuous reference (0.40 % at "
-    "h = 0.1 ms); evaluating the mode (and R) at every RK stage brings it to 0.16 %",
-)
-def test_known_excess_small_cap_hybrid_mtd(agreement) -> None:
+def test_small_cap_hybrid_mtd(agreement) -> None:
+    """Formerly a known excess (xfail): MTD of the on-off hybrid law with c_cap = 0.05 F.
+
+    With R and the circuit mode held over each 0.2 ms step MTD was 0.68 % off the continuous
+    reference; with the switches located inside the step it is within 0.5 % (2·10⁻⁹ seen).
+    """
     fast, ref = agreement("small-cap", "hybrid")
     mf, mr = _scalar_metrics(fast), _scalar_metrics(ref)
     assert relative_error(mf["MTD"], mr["MTD"]) <= 5e-3
 
 
-# Largest differences seen at h = 0.2 ms (max over the record / max of the reference):
-# displacements 0.9 %, velocities 3.9 % (skyhook, small-cap), E 0.5 %, current r.m.s. 4.9 %.
-TRAJECTORY_TOLERANCES = {"zs_m": 1.5e-2, "zemd_m": 1.5e-2, "zu_m": 1.5e-2}
-TRAJECTORY_TOLERANCES.update({"vs_m_s": 6e-2, "vemd_m_s": 6e-2, "vu_m_s": 6e-2})
-TRAJECTORY_TOLERANCES["capacitor_v"] = 1e-2
+# Largest differences seen at h = 0.2 ms (max over the record / max of the reference), with
+# the switches located: displacements 4·10⁻⁵, velocities 1.3·10⁻⁴, E 1.6·10⁻⁵, current
+# r.m.s. 2.4·10⁻⁴ (hybrid and skyhook, small-cap). Held over the step they were 0.9 %, 3.9 %,
+# 0.5 % and 4.9 %.
+TRAJECTORY_TOLERANCES = {"zs_m": 1e-3, "zemd_m": 1e-3, "zu_m": 1e-3}
+TRAJECTORY_TOLERANCES.update({"vs_m_s": 2e-3, "vemd_m_s": 2e-3, "vu_m_s": 2e-3})
+TRAJECTORY_TOLERANCES["capacitor_v"] = 1e-3
 
 
 @pytest.mark.parametrize(("set_name", "controller"), AGREEMENT_CASES, ids=AGREEMENT_IDS)
@@ -161,9 +159,9 @@ def test_trajectories_agree_with_reference(agreement, set_name: str, controller:
         assert np.max(np.abs(a - b)) <= tol * np.max(np.abs(b)), name
     # The current of the on-off law jumps in slope at each switch; compare in r.m.s.
     di = fast.current_a - ref.current_a
-    assert np.sqrt(np.mean(di**2)) <= 7e-2 * np.sqrt(np.mean(ref.current_a**2))
+    assert np.sqrt(np.mean(di**2)) <= 3e-3 * np.sqrt(np.mean(ref.current_a**2))
     # The circuit modes coincide except near switching instants.
-    assert np.mean(fast.regenerating != ref.regenerating) < 0.01
+    assert np.mean(fast.regenerating != ref.regenerating) < 1e-3
     np.testing.assert_allclose(fast.zg_m, ref.zg_m, rtol=0, atol=1e-15)
 
 
@@ -374,15 +372,16 @@ def test_no_regeneration_below_capacitor_voltage(mode_runs, set_name, controller
     e = res.capacitor_v
     emf = p.phi * np.abs(v)
     below = emf < e
-    # Where Φ|ż_sE| < E: dissipation mode, and E does not rise over the following step.
+    # Where Φ|ż_sE| < E: dissipation mode, and E does not rise over a step that stays there
+    # (switches are located inside the step: one that starts below may regenerate later on).
     assert not np.any(res.regenerating[below])
-    assert np.all(np.diff(e)[below[:-1]] == 0.0)
+    assert np.all(np.diff(e)[below[:-1] & below[1:]] == 0.0)
     # Regeneration only where Φ|ż_sE| ≥ E and the rectifier conducts forward.
     regen = res.regenerating
     assert np.all(emf[regen] >= e[regen])
     assert np.all(res.current_a[regen] * np.sign(v[regen]) >= 0.0)
-    # E rises only after a regenerating sample…
-    assert not np.any((np.diff(e) > 0) & ~regen[:-1])
+    # E rises only over a step with a regenerating end…
+    assert not np.any((np.diff(e) > 0) & ~regen[:-1] & ~regen[1:])
     # …and never above the peak EMF seen so far (it charges only while Φ|ż_sE| ≥ E).
     assert np.all(e <= np.maximum.accumulate(emf) * (1 + 1e-3) + 1e-12)
     # Both modes occur.
