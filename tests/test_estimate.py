@@ -189,7 +189,7 @@ def test_simulated_ride_index_agrees_with_the_modified_model(
 def test_the_capacitor_lowers_the_damping() -> None:
     """With the paper's c_cap = 10 F the back-EMF E cuts the current to (Φ v − E)/R while the
     capacitor charges: less damping, RI above the linear model's — MODEL.md: ≈ 4.7 % on ISO C at
-    20 m/s over 60 s (10 seeds: +3.2 … +5.5 %, mean +4.6 %; seed 0: +5.0 %)."""
+    20 m/s over 60 s (10 seeds: +3.1 … +5.4 %, mean +4.6 %; seed 0: +4.9 %)."""
     p = SuspensionParams()
     analytic = ride_index(p, ISO_C, p.speed, model="modified")
     simulated = simulation_metrics(run(p, "passive", 0), settle_s=1.0).ride_index_m_s2
