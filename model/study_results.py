@@ -1,0 +1,223 @@
+"""Results of a design study: per design the mean and 95 % interval over the road seeds, the
+Pareto set over the study's objectives, and the two tables (designs, runs) of its files.
+
+Interval: the two-sided 95 % Student-t interval of the mean over the N seeds,
+mean ± t(0.975, N − 1) · s / √N with s the sample standard deviation. With one seed there is
+no interval: lo = hi = mean (:func:`interval_note` says so). A design is *complete* when every
+one of its runs has finished; it has results when every run succeeded. The Pareto set
+(:func:`model.pareto.pareto_mask`) is taken over the per-design means of the objectives, among
+the designs with results; invalid, failed and unfinished designs are never in it.
+
+Tables are plain ``{column: list}`` dicts in a fixed order (designs by id, runs by id), so the
+files they are written to do not depend on the order the runs finished in.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import stats
+
+from model.pareto import pareto_mask
+from model.sim_metrics import METRIC_KEYS
+from model.study import Design, Study
+from model.study_runs import RunOutcome, RunSpec
+
+__all__ = [
+    "INTERVAL_LEVEL",
+    "PENDING",
+    "StudyResult",
+    "t_interval",
+    "interval_note",
+    "summarise",
+    "design_table",
+    "run_table",
+]
+
+INTERVAL_LEVEL = 0.95
+PENDING = "pending: not every run has finished"
+"""The reason shown for a design whose runs are not all done."""
+
+
+def t_interval(samples: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
+    """Mean and 95 % t-interval over axis 0 of ``samples`` (rows = seeds).
+
+    Returns
+    -------
+    mean, lo, hi : ndarray
+        One entry per column; lo = hi = mean when there is one row.
+    """
+    x = np.asarray(samples, dtype=float)
+    n = x.shape[0]
+    mean = np.mean(x, axis=0)
+    if n < 2:
+        return mean, mean.copy(), mean.copy()
+    half = stats.t.ppf(0.5 + INTERVAL_LEVEL / 2.0, n - 1) * np.std(x, axis=0, ddof=1) / math.sqrt(n)
+    return mean, mean - half, mean + half
+
+
+def interval_note(n_seeds: int) -> str:
+    """What the ``_lo``/``_hi`` columns are, for ``n_seeds`` road seeds."""
+    if n_seeds < 2:
+        return "one road seed: no interval, lo = hi = mean"
+    return f"95 % Student-t interval of the mean over {n_seeds} road seeds"
+
+
+@dataclass(frozen=True)
+class StudyResult:
+    """Everything a study computed (SI units).
+
+    Attributes
+    ----------
+    study : Study
+    designs : tuple of Design
+        Every design, by id (invalid ones included).
+    runs : tuple of RunSpec
+        Every run, by id.
+    outcomes : tuple of (RunOutcome or None)
+        By run id; None for a run not finished yet.
+    mean, lo, hi : ndarray, shape (n_designs, n_metrics)
+        Per design and metric (:data:`METRIC_KEYS` order): mean and 95 % interval over the
+        seeds; NaN for a design without results.
+    reasons : tuple of str
+        Per design, why it has no results ("" when it has): invalid parameters, a failed run
+        or :data:`PENDING`.
+    pareto : ndarray of bool, shape (n_designs,)
+        Membership of the Pareto set over the study's objectives.
+    """
+
+    study: Study
+    designs: tuple[Design, ...]
+    runs: tuple[RunSpec, ...]
+    outcomes: tuple[RunOutcome | None, ...]
+    mean: NDArray[np.float64]
+    lo: NDArray[np.float64]
+    hi: NDArray[np.float64]
+    reasons: tuple[str, ...]
+    pareto: NDArray[np.bool_]
+
+    @property
+    def n_done(self) -> int:
+        """Runs finished so far."""
+        return sum(o is not None for o in self.outcomes)
+
+    @property
+    def complete(self) -> bool:
+        """True when every run has finished."""
+        return self.n_done == len(self.runs)
+
+    @property
+    def has_result(self) -> NDArray[np.bool_]:
+        """Per design: True when every run of it succeeded."""
+        return np.array([not r for r in self.reasons], dtype=bool)
+
+    @property
+    def pareto_ids(self) -> tuple[int, ...]:
+        """Ids of the designs in the Pareto set."""
+        return tuple(int(self.designs[i].index) for i in np.flatnonzero(self.pareto))
+
+    def metric(self, key: str) -> NDArray[np.float64]:
+        """Per-design mean of metric ``key`` (NaN without results)."""
+        return self.mean[:, METRIC_KEYS.index(key)]
+
+    def objective_values(self) -> NDArray[np.float64]:
+        """Per-design means of the objectives, one column each (NaN without results)."""
+        columns = [self.metric(o.key) for o in self.study.objectives]
+        return np.column_stack(columns) if columns else np.empty((len(self.designs), 0))
+
+
+def summarise(
+    study: Study,
+    designs: Sequence[Design],
+    runs: Sequence[RunSpec],
+    outcomes: Mapping[int, RunOutcome],
+) -> StudyResult:
+    """Aggregate the outcomes so far (by run id) into a :class:`StudyResult`.
+
+    ``runs`` must hold each valid design's runs on every one of the study's seeds.
+    """
+    n_metrics = len(METRIC_KEYS)
+    row_of = {d.index: k for k, d in enumerate(designs)}
+    per_design: list[list[RunSpec]] = [[] for _ in designs]
+    for spec in runs:
+        per_design[row_of[spec.design]].append(spec)
+    mean = np.full((len(designs), n_metrics), np.nan)
+    lo, hi = mean.copy(), mean.copy()
+    reasons: list[str] = []
+    for k, design in enumerate(designs):
+        reason = design.reason or _run_reason(per_design[k], outcomes, study.n_seeds)
+        if not reason:
+            samples = np.array([outcomes[s.run].metrics for s in per_design[k]], dtype=float)
+            mean[k], lo[k], hi[k] = t_interval(samples)
+        reasons.append(reason)
+    result = StudyResult(
+        study=study,
+        designs=tuple(designs),
+        runs=tuple(runs),
+        outcomes=tuple(outcomes.get(s.run) for s in runs),
+        mean=mean,
+        lo=lo,
+        hi=hi,
+        reasons=tuple(reasons),
+        pareto=np.zeros(len(designs), dtype=bool),
+    )
+    flags = [o.maximise for o in study.objectives]
+    return dataclasses.replace(result, pareto=pareto_mask(result.objective_values(), flags))
+
+
+def _run_reason(specs: list[RunSpec], outcomes: Mapping[int, RunOutcome], n_seeds: int) -> str:
+    if len(specs) != n_seeds:
+        raise ValueError(f"a design has {len(specs)} runs for {n_seeds} seeds")
+    for spec in specs:
+        outcome = outcomes.get(spec.run)
+        if outcome is None:
+            return PENDING
+        if not outcome.ok:
+            return f"the run on road seed {spec.seed} failed: {outcome.error}"
+    return ""
+
+
+def _number(value: float) -> float | None:
+    return float(value) if math.isfinite(value) else None
+
+
+def design_table(result: StudyResult, generations: bool = False) -> dict[str, list[Any]]:
+    """The designs table: ``design``, [``generation``], each varied parameter, ``valid``,
+    ``reason``, ``<key>_mean``/``_lo``/``_hi`` for every metric key, ``pareto``.
+
+    Missing numbers (no results) are None.
+    """
+    table: dict[str, list[Any]] = {"design": [d.index for d in result.designs]}
+    if generations:
+        table["generation"] = [d.generation for d in result.designs]
+    for j, name in enumerate(result.study.names):
+        table[name] = [d.values[j] for d in result.designs]
+    table["valid"] = [not r for r in result.reasons]
+    table["reason"] = list(result.reasons)
+    for m, key in enumerate(METRIC_KEYS):
+        for suffix, values in (("mean", result.mean), ("lo", result.lo), ("hi", result.hi)):
+            table[f"{key}_{suffix}"] = [_number(v) for v in values[:, m]]
+    table["pareto"] = [bool(p) for p in result.pareto]
+    return table
+
+
+def run_table(result: StudyResult) -> dict[str, list[Any]]:
+    """The runs table (finished runs, by id): ``design``, ``seed``, every parameter of
+    :class:`SuspensionParams`, ``error``, then the metrics by their ``emd-lab sim`` keys."""
+    done = [(s, o) for s, o in zip(result.runs, result.outcomes, strict=True) if o is not None]
+    table: dict[str, list[Any]] = {
+        "design": [s.design for s, _ in done],
+        "seed": [s.seed for s, _ in done],
+    }
+    for name in result.study.base.as_dict():
+        table[name] = [getattr(s.params, name) for s, _ in done]
+    table["error"] = [o.error for _, o in done]
+    for m, key in enumerate(METRIC_KEYS):
+        table[key] = [o.metrics[m] if o.ok else None for _, o in done]
+    return table

@@ -1,0 +1,123 @@
+"""The runs of a design study: one per valid design and road seed, and how a batch is run.
+
+:func:`plan_runs` numbers the runs design by design, seed by seed (the order of ``runs.csv``);
+:func:`run_batch` simulates a batch of them with :meth:`model.scenario.Scenario.simulate` and
+returns the ``emd-lab sim`` metrics of each. A run's result depends on its parameters, road
+and seed only, never on the batch it was in or the process that ran it. Engines (a Dask
+cluster, a thread) call :func:`run_batch`; nothing here knows about them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+from model.params import SuspensionParams
+from model.scenario import Scenario, ScenarioError
+from model.sim_metrics import METRIC_KEYS
+from model.study import Design
+
+__all__ = ["RunSetup", "RunSpec", "RunOutcome", "plan_runs", "run_batch", "batches"]
+
+
+@dataclass(frozen=True)
+class RunSetup:
+    """What every run of a study shares.
+
+    Attributes
+    ----------
+    strategy : str
+        Controller name.
+    road : str
+        Synthesised road name.
+    duration_s : float
+        Simulated time [s].
+    """
+
+    strategy: str
+    road: str
+    duration_s: float
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run: a design on one road seed.
+
+    Attributes
+    ----------
+    run : int
+        Run id (row of ``runs.csv``).
+    design : int
+        Design id.
+    seed : int
+        Road seed (``emd-lab sim --seed``).
+    params : SuspensionParams
+        The design's parameters.
+    """
+
+    run: int
+    design: int
+    seed: int
+    params: SuspensionParams
+
+
+@dataclass(frozen=True)
+class RunOutcome:
+    """The result of one run.
+
+    Attributes
+    ----------
+    run : int
+        Run id.
+    metrics : tuple of float
+        The ``emd-lab sim --json`` metrics in the order of :data:`METRIC_KEYS`; empty when the
+        run failed.
+    error : str
+        Why the run failed ("" when it did not).
+    """
+
+    run: int
+    metrics: tuple[float, ...] = ()
+    error: str = ""
+
+    @property
+    def ok(self) -> bool:
+        """True when the run has metrics."""
+        return not self.error
+
+
+def plan_runs(
+    designs: Iterable[Design], seeds: Sequence[int], first_run: int = 0
+) -> tuple[RunSpec, ...]:
+    """Every run of the valid ``designs`` on every road seed, numbered from ``first_run``
+    (design by design, in the order of ``seeds`` within a design)."""
+    runs: list[RunSpec] = []
+    for design in designs:
+        if design.params is None:
+            continue
+        for seed in seeds:
+            runs.append(RunSpec(first_run + len(runs), design.index, seed, design.params))
+    return tuple(runs)
+
+
+def batches(runs: Sequence[RunSpec], size: int) -> list[tuple[RunSpec, ...]]:
+    """``runs`` cut into consecutive batches of ``size`` (the last may be shorter)."""
+    step = max(1, int(size))
+    return [tuple(runs[k : k + step]) for k in range(0, len(runs), step)]
+
+
+def run_one(setup: RunSetup, spec: RunSpec) -> RunOutcome:
+    """Simulate one run; a run the model cannot simulate (too stiff, diverged) is an outcome
+    with its error, not an exception."""
+    try:
+        scenario = Scenario(spec.params, setup.strategy, setup.road, spec.seed, setup.duration_s)
+        result = scenario.simulate()
+        metrics = scenario.metrics(result).as_dict()
+    except (ScenarioError, ValueError, ArithmeticError) as exc:
+        return RunOutcome(spec.run, (), f"{type(exc).__name__}: {exc}")
+    return RunOutcome(spec.run, tuple(float(metrics[k]) for k in METRIC_KEYS))
+
+
+def run_batch(setup: RunSetup, specs: Sequence[RunSpec]) -> tuple[RunOutcome, ...]:
+    """Simulate every run of ``specs`` (in order) and return their outcomes."""
+    return tuple(run_one(setup, spec) for spec in specs)
