@@ -20,6 +20,13 @@ from typing import Any
 import numpy as np
 
 from model.controllers import CONTROLLER_NAMES, Controller, controller_from_name
+from model.event_roads import (
+    EVENT_KINDS,
+    EventRoadError,
+    event_profile,
+    is_event_road,
+    parse_event_road,
+)
 from model.params import PARAM_UNITS, SuspensionParams
 from model.road import ROAD_NAMES, road_spectrum
 from model.road_profile import RoadProfile, RoadProfileError, check_plausible, iso_profile_for_run
@@ -46,7 +53,7 @@ DEFAULT_DURATION_S = 10.0
 """Simulated time of a run unless said otherwise [s]."""
 SYNTHESISED_SETTLE_S = 1.0
 """Default settling time on a synthesised random road [s]: its start-up transient is excluded
-from RI, MST and MTD. Loaded profiles default to 0 s (every event on them counts)."""
+from RI, MST and MTD. Loaded profiles and event roads default to 0 s (every event counts)."""
 MIN_METRIC_WINDOW_S = 0.5
 """Shortest record the metrics need after the settling time [s]."""
 PROFILE_ROAD = "profile"
@@ -80,14 +87,17 @@ class Scenario:
         ``"passive"``, ``"hybrid"`` or ``"skyhook"``.
     road : str
         A road name (``"smooth-highway"``, ``"A"`` … ``"H"``, case-insensitive) synthesised
-        with ``seed``, or ``"profile"`` when ``profile`` holds the road (e.g. from a CSV).
+        with ``seed``; an event road (``"bump:height=0.05,length=0.5"``, see
+        :mod:`model.event_roads`; stored with every key written); or ``"profile"`` when
+        ``profile`` holds the road (e.g. from a CSV).
     seed : int
         Seed of the synthesised road, ≥ 0.
     duration_s : float
         Simulated time [s], > 0; a stored profile must cover it at the speed.
     settle_s : float, optional
         Settling time excluded from the metrics [s]; default :data:`SYNTHESISED_SETTLE_S` on a
-        synthesised road, 0 on a stored profile. At most ``duration_s`` − 0.5 s.
+        synthesised road, 0 on an event road or a stored profile. At most ``duration_s`` −
+        0.5 s.
     profile : RoadProfile or None
         The road itself, when it is not synthesised.
 
@@ -120,7 +130,7 @@ class Scenario:
         if duration is None or duration <= 0:
             raise ScenarioError(f"duration_s = {self.duration_s!r} is out of range: allowed > 0 s")
         object.__setattr__(self, "duration_s", duration)
-        default_settle = SYNTHESISED_SETTLE_S if self.profile is None else 0.0
+        default_settle = SYNTHESISED_SETTLE_S if self.road_kind == "synthesised" else 0.0
         settle = default_settle if self.settle_s is None else _number(self.settle_s)
         if settle is None or not 0.0 <= settle <= duration - MIN_METRIC_WINDOW_S:
             raise ScenarioError(
@@ -146,7 +156,12 @@ class Scenario:
         if not isinstance(self.road, str):
             raise ScenarioError(f"unknown road {self.road!r}; allowed: {_ROADS_ALLOWED}")
         try:
-            name = road_spectrum(self.road).name
+            if is_event_road(self.road):
+                name = parse_event_road(self.road).spec
+            else:
+                name = road_spectrum(self.road).name
+        except EventRoadError as exc:
+            raise ScenarioError(str(exc)) from None
         except ValueError:
             raise ScenarioError(f"unknown road {self.road!r}; allowed: {_ROADS_ALLOWED}") from None
         object.__setattr__(self, "road", name)
@@ -158,9 +173,11 @@ class Scenario:
         return self.settle_s
 
     @property
-    def synthesised(self) -> bool:
-        """True when the road is synthesised from a PSD (a named road with a seed)."""
-        return self.profile is None
+    def road_kind(self) -> str:
+        """``"synthesised"`` (a road PSD and a seed), ``"event"`` or ``"profile"``."""
+        if self.profile is not None:
+            return "profile"
+        return "event" if is_event_road(self.road) else "synthesised"
 
     def replace(self, **changes: Any) -> Scenario:
         """A copy with ``changes`` applied, validated again.
@@ -188,6 +205,8 @@ class Scenario:
         """The road: the stored profile, or the synthesised one (cached, it is deterministic)."""
         if self.profile is not None:
             return self.profile
+        if self.road_kind == "event":
+            return _event(self.road, self.params.speed * self.duration_s + 1.0)
         return _synthesised(self.road, self.params.speed, self.duration_s, self.seed)
 
     def simulate(self, time_step_s: float | None = None) -> SimulationResult:
@@ -207,12 +226,20 @@ class Scenario:
         return simulation_metrics(result, self.settle)
 
 
-_ROADS_ALLOWED = f"{', '.join(ROAD_NAMES)} or {PROFILE_ROAD!r} with a profile"
+_ROADS_ALLOWED = (
+    f"{', '.join(ROAD_NAMES)}, an event road ({', '.join(EVENT_KINDS)}) or {PROFILE_ROAD!r} "
+    "with a profile"
+)
 
 
 @lru_cache(maxsize=16)
 def _synthesised(road: str, speed_m_s: float, duration_s: float, seed: int) -> RoadProfile:
     return iso_profile_for_run(road_spectrum(road), speed_m_s, duration_s, seed)
+
+
+@lru_cache(maxsize=16)
+def _event(spec: str, length_m: float) -> RoadProfile:
+    return event_profile(parse_event_road(spec), length_m)
 
 
 def scenario_to_json(scenario: Scenario) -> str:

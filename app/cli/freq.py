@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 
 from app.cli import common
 from app.cli.common import UsageError
+from model.event_roads import is_event_road
 from model.params import PARAM_DESCRIPTIONS, PARAM_UNITS, SuspensionParams
 from model.road import ROAD_NAMES, RoadSpectrum, road_spectrum
 from model.scenario import PROFILE_ROAD
@@ -49,6 +50,11 @@ def register(sub: Any) -> None:
 
 
 def _road_from_args(args: argparse.Namespace) -> RoadSpectrum:
+    if args.road is not None and is_event_road(args.road):
+        raise UsageError(
+            f"--road {args.road!r} is an event road, which has no PSD: the frequency domain "
+            f"needs {', '.join(ROAD_NAMES)} or --csp (use 'emd-lab sim' for event roads)"
+        )
     if args.waviness is not None and args.csp is None:
         raise UsageError("--waviness needs --csp")
     try:

@@ -10,6 +10,7 @@ from typing import Any
 from app.cli import common
 from app.cli.common import UsageError
 from model.controllers import CONTROLLER_LABELS, CONTROLLER_NAMES
+from model.event_roads import EVENT_KINDS
 from model.road import ROAD_NAMES
 from model.road_profile import RoadProfileError, load_profile_csv
 from model.scenario import DEFAULT_DURATION_S, PROFILE_ROAD, SYNTHESISED_SETTLE_S, Scenario
@@ -42,9 +43,15 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--road",
         default=None,
-        metavar="NAME|PATH.csv",
-        help=f"road: {', '.join(ROAD_NAMES)} (ISO 8608 synthesis) or a CSV file with header "
-        "distance_m,elevation_m or time_s,elevation_m (default C, or the scenario's)",
+        metavar="NAME|EVENT|PATH.csv",
+        help=f"road: {', '.join(ROAD_NAMES)} (ISO 8608 synthesis with --seed); an event "
+        "road KIND[:KEY=VALUE,...], every key optional, in m: "
+        + "; ".join(
+            f"{kind} ({', '.join(f'{key}={v:g}' for key, v in keys.items())})"
+            for kind, keys in EVENT_KINDS.items()
+        )
+        + "; or a CSV file with header distance_m,elevation_m or time_s,elevation_m "
+        "(default C, or the scenario's)",
     )
     common.add_number_option(
         p,
