@@ -20,6 +20,7 @@ from tests.test_transfer import state_space_response
 
 REPO = Path(__file__).resolve().parents[1]
 JSON_KEYS = {
+    "model",
     "ride_index_m_s2",
     "max_psd_suspension_travel",
     "max_psd_tyre_deflection",
@@ -54,6 +55,7 @@ def run_json(argv: list[str], capsys: pytest.CaptureFixture[str]) -> dict:
 def test_json_default_keys_and_grid(capsys: pytest.CaptureFixture[str]) -> None:
     data = run_json([], capsys)
     assert set(data) == JSON_KEYS
+    assert data["model"] == "paper"  # the default is the paper's Section 2, unchanged
     f = np.array(data["freq_hz"])
     assert f.size == 500
     assert f[0] == pytest.approx(0.1, rel=1e-12) and f[-1] == pytest.approx(100.0, rel=1e-12)
@@ -167,6 +169,8 @@ BAD_INPUTS = [
     (["--freq-hz", "1,nan"], "--freq-hz must be finite"),
     (["--freq-hz"], "argument --freq-hz: expected one argument"),
     (["--bogus"], "unrecognized arguments: --bogus"),
+    (["--model", "section3"], "unknown model 'section3'; allowed: paper, modified"),
+    (["--road", "bump:height=0.05"], "is an event road, which has no PSD"),
 ]
 
 
@@ -286,3 +290,23 @@ def test_module_entry_point() -> None:
     )
     assert res.returncode == 2
     assert res.stderr.count("\n") == 1 and "'x' is not a number" in res.stderr
+
+
+def test_model_modified_is_the_section_2b_model(capsys: pytest.CaptureFixture[str]) -> None:
+    """``--model modified``: the same keys, the values of the modified model (k_a and m_EMD
+    matter, unlike Section 2), and the paper's model untouched by the option."""
+    argv = ["--set", "ka=80000", "--set", "R=3", "--road", "C", "--freq-hz", "1,5,15"]
+    modified = run_json(["--model", "modified", *argv], capsys)
+    paper = run_json(argv, capsys)
+    assert set(modified) == set(paper) == JSON_KEYS
+    assert (modified["model"], paper["model"]) == ("modified", "paper")
+    p = SuspensionParams(ka=80000.0, R=3.0)
+    expected = frequency_panel(p, road_spectrum("C"), freq_hz=[1.0, 5.0, 15.0], model="modified")
+    assert modified["ride_index_m_s2"] == pytest.approx(expected.ride_index_m_s2, rel=1e-12)
+    np.testing.assert_allclose(modified["H1"]["mag"], np.abs(expected.response.h1), rtol=1e-12)
+    assert paper["ride_index_m_s2"] == pytest.approx(
+        ride_index(p, road_spectrum("C"), p.speed), rel=1e-12
+    )
+    assert modified["ride_index_m_s2"] != pytest.approx(paper["ride_index_m_s2"], rel=1e-3)
+    soft = run_json(["--model", "modified", *argv[2:], "--set", "ka=20000", "--set", "R=3"], capsys)
+    assert soft["H1"]["mag"] != modified["H1"]["mag"], "k_a moves the modified model"

@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 from app.cli import common
 from app.cli.common import UsageError
 from model.event_roads import is_event_road
+from model.freq_models import MODEL_NAMES, frequency_model
 from model.params import PARAM_DESCRIPTIONS, PARAM_UNITS, SuspensionParams
 from model.road import ROAD_NAMES, RoadSpectrum, road_spectrum
 from model.scenario import PROFILE_ROAD
@@ -25,9 +26,18 @@ def register(sub: Any) -> None:
     p = common.add_command(
         sub,
         "freq",
-        "frequency-domain analysis of the passive EMD suspension (paper Section 2)",
+        "frequency-domain analysis of the passive EMD suspension (paper Section 2, or the "
+        "modified model of Section 3 at E = 0)",
         "H1–H3, road and output PSDs (Eq. 10, 11), ride index (ISO 2631-1 W_k) and PSD peaks "
-        "of the passive EMD suspension (PEMSS).",
+        "of the passive EMD suspension (PEMSS) at a fixed R.",
+    )
+    p.add_argument(
+        "--model",
+        default="paper",
+        metavar="NAME",
+        help="paper = Section 2 (EMD mass on the wheel, no k_a; the default), modified = the "
+        "time-domain model of Section 3 (k_a in series, EMD mass between) with the "
+        "capacitor's back-EMF neglected (MODEL.md §2b)",
     )
     common.add_param_options(p)
     p.add_argument(
@@ -89,15 +99,18 @@ def run_freq(args: argparse.Namespace) -> int:
                 "give --road or --csp for the frequency domain"
             )
         args.road = scenario.road
+    if args.model not in MODEL_NAMES:
+        raise UsageError(f"unknown model {args.model!r}; allowed: {', '.join(MODEL_NAMES)}")
     road = _road_from_args(args)
     freq_hz = default_display_grid() if args.freq_hz is None else _parse_freq_list(args.freq_hz)
     try:
-        panel = frequency_panel(params, road, freq_hz=freq_hz)
+        panel = frequency_panel(params, road, freq_hz=freq_hz, model=args.model)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
     resp = panel.response
     if args.json:
         out: dict[str, Any] = {
+            "model": panel.model,
             "ride_index_m_s2": panel.ride_index_m_s2,
             "max_psd_suspension_travel": panel.max_psd_suspension_travel,
             "max_psd_tyre_deflection": panel.max_psd_tyre_deflection,
@@ -109,8 +122,9 @@ def run_freq(args: argparse.Namespace) -> int:
         return 0
     defaults = SuspensionParams().as_dict()
     changed = {k: v for k, v in params.as_dict().items() if v != defaults[k]}
+    described = frequency_model(panel.model).description
     lines = [
-        "Passive EMD suspension (PEMSS), frequency domain",
+        f"Passive EMD suspension (PEMSS), frequency domain — {described}",
         f"  road            {road.name} (C_sp = {road.csp:.4g}, N = {road.waviness:g})",
         f"  speed           {params.speed:g} m/s ({params.speed * 3.6:g} km/h)",
         f"  R, L_i          {params.R:g} Ω, {params.Li * 1e3:g} mH",
