@@ -9,7 +9,7 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from app.cli import freq, reproduce, sim
+from app.cli import explore, freq, reproduce, sim
 from app.cli.common import EXIT_USAGE, Parser, UsageError
 
 __all__ = ["main", "build_parser"]
@@ -40,6 +40,7 @@ def build_parser() -> argparse.ArgumentParser:
     serve.set_defaults(handler=_run_serve)
     sim.register(sub)
     reproduce.register(sub)
+    explore.register(sub)
     return parser
 
 

@@ -1,0 +1,313 @@
+"""The Dask engine of design studies: a cluster, batches of runs as tasks, progress, cancel.
+
+By default :class:`Engine` starts an embedded ``LocalCluster`` with one single-threaded worker
+process per core (``threads_per_worker=1, processes=True``, no diagnostics dashboard); with a
+scheduler address (``tcp://HOST:PORT``, or :data:`SCHEDULER_ENV` in the environment) it uses
+an existing cluster instead, giving up after :data:`CONNECT_TIMEOUT_S`. Every worker loads the
+compiled simulation loop once (``client.run(warm_up)``); the embedded workers get a writable
+``NUMBA_CACHE_DIR`` (:func:`worker_environment`).
+
+One run costs ~12 ms per 10 s simulated, far less than a task's scheduling cost, so runs go
+in consecutive batches of about :data:`TASK_TARGET_S` of work (:func:`runs_per_task`). Results
+are keyed by run id: they do not depend on the batches, the workers or the order the batches
+finish in. Progress comes from ``distributed.as_completed(..., with_results=True)``;
+:meth:`Engine.cancel` (from any thread) cancels the outstanding tasks with ``client.cancel``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import threading
+import uuid
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from distributed import Client, LocalCluster, as_completed
+
+from model.simulation import warm_up
+from model.study import Design, Study
+from model.study_results import StudyResult, summarise
+from model.study_runs import RunOutcome, RunSetup, RunSpec, batches, plan_runs, run_batch
+
+__all__ = [
+    "SCHEDULER_ENV",
+    "CONNECT_TIMEOUT_S",
+    "TASK_TARGET_S",
+    "RUN_COST_S_PER_SIMULATED_S",
+    "EngineError",
+    "StudyCancelledError",
+    "Engine",
+    "ProgressCallback",
+    "runs_per_task",
+    "worker_environment",
+    "study_setup",
+    "run_study",
+]
+
+SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
+"""Environment variable naming an existing scheduler (used when no address is given)."""
+CONNECT_TIMEOUT_S = 5.0
+"""How long to try to reach an existing scheduler [s]."""
+TASK_TARGET_S = 0.2
+"""Work per task [s]: well above the scheduler's per-task cost (~1 ms) and the ≥ 100 ms rule."""
+RUN_COST_S_PER_SIMULATED_S = 1.2e-3
+"""Measured cost of one run per simulated second (simulation, road synthesis, metrics) [s/s]."""
+
+ProgressCallback = Callable[[int, int, Callable[[], StudyResult]], None]
+"""``(runs done, runs in all, snapshot)``; ``snapshot()`` summarises the runs done so far."""
+
+
+class EngineError(RuntimeError):
+    """The engine could not start or a task failed; the message says what happened."""
+
+
+class StudyCancelledError(Exception):
+    """The study was cancelled (:meth:`Engine.cancel`) before it finished."""
+
+
+def runs_per_task(duration_s: float) -> int:
+    """Runs per task so that a task holds about :data:`TASK_TARGET_S` of work."""
+    return max(1, math.ceil(TASK_TARGET_S / (RUN_COST_S_PER_SIMULATED_S * duration_s)))
+
+
+def worker_environment() -> dict[str, str]:
+    """Environment of the embedded workers: a writable ``NUMBA_CACHE_DIR``.
+
+    This process's ``NUMBA_CACHE_DIR`` if it is set (and writable), else none when the package's
+    own ``__pycache__`` is writable (numba caches next to the sources, shared with this process),
+    else a directory under the system's temporary directory.
+    """
+    given = os.environ.get("NUMBA_CACHE_DIR")
+    if given and _writable(given):
+        return {"NUMBA_CACHE_DIR": given}
+    source_dir = os.path.dirname(os.path.abspath(warm_up.__code__.co_filename))
+    if _writable(os.path.join(source_dir, "__pycache__")):
+        return {}
+    fallback = os.path.join(tempfile.gettempdir(), f"emd-lab-numba-{os.getuid()}")
+    os.makedirs(fallback, exist_ok=True)
+    return {"NUMBA_CACHE_DIR": fallback}
+
+
+def _writable(path: str) -> bool:
+    try:
+        os.makedirs(path, exist_ok=True)
+    except OSError:
+        return False
+    return os.access(path, os.W_OK | os.X_OK)
+
+
+class Engine:
+    """A Dask client for studies: embedded cluster or an existing scheduler.
+
+    Parameters
+    ----------
+    workers : int, optional
+        Worker processes of the embedded cluster (default: one per core). Ignored with a
+        scheduler.
+    scheduler : str, optional
+        Address of an existing scheduler, e.g. ``tcp://10.0.0.5:8786``; default the
+        environment's :data:`SCHEDULER_ENV`, else an embedded cluster.
+    connect_timeout_s : float
+        How long to try to reach the scheduler [s].
+
+    Use as a context manager (``with Engine(2) as engine: ...``) or call :meth:`start` and
+    :meth:`close`.
+    """
+
+    def __init__(
+        self,
+        workers: int | None = None,
+        scheduler: str | None = None,
+        connect_timeout_s: float = CONNECT_TIMEOUT_S,
+    ) -> None:
+        if workers is not None and (isinstance(workers, bool) or workers < 1):
+            raise EngineError(f"workers = {workers!r} is out of range: allowed ≥ 1")
+        self.scheduler = scheduler or os.environ.get(SCHEDULER_ENV) or None
+        self.requested_workers = workers or os.cpu_count() or 1
+        self.connect_timeout_s = connect_timeout_s
+        self._cluster: LocalCluster | None = None
+        self._client: Client | None = None
+        self._lock = threading.Lock()
+        self._futures: list[Any] = []
+        self._cancelled = threading.Event()
+
+    # ------------------------------------------------------------------ lifecycle
+    def start(self) -> Engine:
+        """Start (or connect to) the cluster and load the compiled loop on every worker.
+
+        Raises
+        ------
+        EngineError
+            If the scheduler cannot be reached in time, its address is malformed, or the
+            workers cannot be started.
+        """
+        if self._client is not None:
+            return self
+        try:
+            if self.scheduler:
+                self._client = Client(self.scheduler, timeout=self.connect_timeout_s)
+            else:
+                self._cluster = LocalCluster(
+                    n_workers=self.requested_workers,
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=None,
+                    # the scheduler's health/metrics HTTP server on a free local port, not
+                    # 8787 (taken by a second cluster: a warning, then a random port anyway)
+                    scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
+                    env=worker_environment(),
+                )
+                self._client = Client(self._cluster)
+        except (OSError, ValueError, TimeoutError) as exc:
+            self.close()
+            where = f"the scheduler at {self.scheduler}" if self.scheduler else "a local cluster"
+            raise EngineError(f"cannot use {where}: {exc}") from None
+        try:
+            self._client.run(warm_up)
+        except Exception as exc:  # whatever the workers raised: one line, then stop
+            self.close()
+            first = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+            raise EngineError(
+                f"the workers could not load the simulation: {type(exc).__name__}: {first}"
+            ) from None
+        return self
+
+    def close(self) -> None:
+        """Cancel what is outstanding, disconnect and stop the embedded cluster."""
+        self.cancel()
+        client, cluster = self._client, self._cluster
+        self._client = self._cluster = None
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+
+    def __enter__(self) -> Engine:
+        return self.start()
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    @property
+    def client(self) -> Client:
+        """The Dask client (after :meth:`start`)."""
+        if self._client is None:
+            raise EngineError("the engine is not started")
+        return self._client
+
+    @property
+    def n_workers(self) -> int:
+        """Worker threads of the cluster now (one per single-threaded worker process)."""
+        return sum(int(n) for n in self.client.nthreads().values())
+
+    # ------------------------------------------------------------------ work
+    def cancel(self) -> None:
+        """Cancel the outstanding tasks of the current :meth:`evaluate` (any thread)."""
+        self._cancelled.set()
+        with self._lock:
+            futures, self._futures = self._futures, []
+        if futures and self._client is not None:
+            self._client.cancel(futures)
+
+    def evaluate(
+        self,
+        setup: RunSetup,
+        runs: Sequence[RunSpec],
+        on_batch: Callable[[tuple[RunOutcome, ...]], None] | None = None,
+    ) -> dict[int, RunOutcome]:
+        """Run every one of ``runs`` on the cluster; returns the outcomes by run id.
+
+        ``on_batch`` is called (on this thread) with each batch's outcomes as it arrives.
+
+        Raises
+        ------
+        StudyCancelledError
+            If :meth:`cancel` was called (before or during).
+        EngineError
+            If a task failed on a worker (e.g. the worker died).
+        """
+        client = self.client
+        token = uuid.uuid4().hex[:12]
+        size = runs_per_task(setup.duration_s)
+        with self._lock:
+            if self._cancelled.is_set():
+                raise StudyCancelledError
+            futures = [
+                client.submit(run_batch, setup, batch, key=f"emd-runs-{token}-{k}", pure=False)
+                for k, batch in enumerate(batches(runs, size))
+            ]
+            self._futures = futures
+        outcomes: dict[int, RunOutcome] = {}
+        try:
+            for _future, result in as_completed(futures, with_results=True):
+                if self._cancelled.is_set():
+                    raise StudyCancelledError
+                if isinstance(result, BaseException):  # cancelled by someone else
+                    raise EngineError(f"a batch of runs was cancelled on the cluster: {result!r}")
+                outcomes.update((o.run, o) for o in result)
+                if on_batch is not None:
+                    on_batch(result)
+        except (StudyCancelledError, EngineError, KeyboardInterrupt):
+            self.cancel()
+            raise
+        except Exception as exc:  # a worker died or a task raised: report it, stop the rest
+            self.cancel()
+            raise EngineError(f"a batch of runs failed on the cluster: {exc}") from exc
+        finally:
+            with self._lock:
+                if self._futures is futures:
+                    self._futures = []
+        return outcomes
+
+    def reset_cancel(self) -> None:
+        """Allow a new study after a cancelled one."""
+        self._cancelled.clear()
+
+
+def study_setup(study: Study) -> RunSetup:
+    """What every run of ``study`` shares."""
+    return RunSetup(study.strategy, study.road, study.duration_s)
+
+
+def run_study(
+    engine: Engine, study: Study, on_progress: ProgressCallback | None = None
+) -> StudyResult:
+    """Evaluate every sampled design of ``study`` on every road seed.
+
+    Raises
+    ------
+    StudyCancelledError, EngineError
+        See :meth:`Engine.evaluate`.
+    """
+    designs = study.designs()
+    runs = plan_runs(designs, study.road_seeds())
+    return evaluate_designs(engine, study, designs, runs, {}, on_progress, len(runs))
+
+
+def evaluate_designs(
+    engine: Engine,
+    study: Study,
+    designs: Sequence[Design],
+    runs: Sequence[RunSpec],
+    outcomes: dict[int, RunOutcome],
+    on_progress: ProgressCallback | None,
+    total: int,
+) -> StudyResult:
+    """Evaluate the runs of ``runs`` not in ``outcomes`` (which is updated) and summarise.
+
+    ``total`` is the number of runs of the whole study, for the progress report.
+    """
+    todo = [r for r in runs if r.run not in outcomes]
+
+    def snapshot() -> StudyResult:
+        return summarise(study, designs, runs, outcomes)
+
+    def batch_done(batch: tuple[RunOutcome, ...]) -> None:
+        outcomes.update((o.run, o) for o in batch)
+        if on_progress is not None:
+            on_progress(len(outcomes), total, snapshot)
+
+    engine.evaluate(study_setup(study), todo, batch_done)
+    return snapshot()

@@ -1,0 +1,167 @@
+"""Figures of a design study, as plain plotly.js dicts (display units on every axis).
+
+* :func:`pareto_matrix_spec` — scatter matrix of the objectives, every design with results in
+  grey, the Pareto set in red (``pareto.html``);
+* :func:`pareto_scatter_spec` — RI against MTD, colour = harvested energy, the Pareto set
+  ringed (the dashboard's Explore tab).
+
+Both titles say which strategy, road and speed the simulations are of. SI values are
+converted here only: MST and MTD in mm, RI in m/s², energy in J.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from model.controllers import CONTROLLER_LABELS
+from model.objectives import OBJECTIVE_METRICS
+from model.params import PARAM_UNITS
+from model.study_results import StudyResult, interval_note
+
+__all__ = [
+    "DISPLAY_UNITS",
+    "axis_title",
+    "study_title",
+    "pareto_matrix_spec",
+    "pareto_scatter_spec",
+]
+
+DISPLAY_UNITS: dict[str, tuple[float, str]] = {
+    "ri": (1.0, "m/s²"),
+    "mst": (1e3, "mm"),
+    "mtd": (1e3, "mm"),
+    "energy": (1.0, "J"),
+}
+"""Objective name → (display value per SI value, display unit)."""
+_GREY, _RED = "#9a9a9a", "#d62728"
+
+
+def axis_title(name: str) -> str:
+    """E.g. ``"MTD [mm]"`` for the objective ``name``."""
+    return f"{OBJECTIVE_METRICS[name].label} [{DISPLAY_UNITS[name][1]}]"
+
+
+def study_title(result: StudyResult) -> str:
+    """What the simulations are: strategy, road, speed, duration and seeds."""
+    s = result.study
+    speed = "speed varied" if "speed" in s.names else f"{s.base.speed * 3.6:.4g} km/h"
+    return (
+        f"Simulations of {CONTROLLER_LABELS[s.strategy]} — road {s.road}, {speed}, "
+        f"{s.duration_s:g} s, mean of {s.n_seeds} road seed{'s' if s.n_seeds > 1 else ''}"
+    )
+
+
+def _values(result: StudyResult, name: str, rows: np.ndarray) -> list[float]:
+    scale = DISPLAY_UNITS[name][0]
+    return [float(v) for v in result.metric(OBJECTIVE_METRICS[name].key)[rows] * scale]
+
+
+def _hover(result: StudyResult, rows: np.ndarray) -> list[str]:
+    out = []
+    for k in rows:
+        d = result.designs[int(k)]
+        parts = [
+            f"{n} = {v:.4g} {PARAM_UNITS[n]}"
+            for n, v in zip(result.study.names, d.values, strict=True)
+        ]
+        out.append(f"design {d.index}<br>" + "<br>".join(parts))
+    return out
+
+
+def _split(result: StudyResult) -> tuple[np.ndarray, np.ndarray]:
+    """Rows with results that are not in the Pareto set, and those that are."""
+    ok = result.has_result
+    return np.flatnonzero(ok & ~result.pareto), np.flatnonzero(ok & result.pareto)
+
+
+def pareto_matrix_spec(result: StudyResult) -> dict[str, Any]:
+    """Scatter matrix of the study's objectives (per-design means), Pareto set highlighted."""
+    names = [o.name for o in result.study.objectives]
+    rest, front = _split(result)
+    traces = []
+    for rows, label, color, size in (
+        (rest, "dominated designs", _GREY, 5),
+        (front, "Pareto set", _RED, 8),
+    ):
+        traces.append(
+            {
+                "type": "splom",
+                "name": f"{label} ({len(rows)})",
+                "dimensions": [
+                    {"label": axis_title(n), "values": _values(result, n, rows)} for n in names
+                ],
+                "text": _hover(result, rows),
+                "hovertemplate": "%{text}<extra></extra>",
+                "marker": {"color": color, "size": size, "line": {"width": 0}},
+                "diagonal": {"visible": len(names) > 1},
+                "showupperhalf": False,
+            }
+        )
+    goals = ", ".join(o.description for o in result.study.objectives)
+    missing = int(np.count_nonzero(~result.has_result))
+    layout = {
+        "title": {
+            "text": f"{study_title(result)}<br><sub>Pareto set (red) over: {goals}; "
+            f"{interval_note(result.study.n_seeds)}; {missing} design(s) without results "
+            "(see designs.csv)</sub>"
+        },
+        "height": 300 + 220 * len(names),
+        "width": 300 + 220 * len(names),
+        "legend": {"orientation": "h", "y": -0.08},
+        "dragmode": "select",
+        "meta": {"kind": "explore-matrix"},
+    }
+    return {"data": traces, "layout": layout}
+
+
+def pareto_scatter_spec(result: StudyResult, meta: dict[str, Any]) -> dict[str, Any]:
+    """RI against MTD, colour = harvested energy, the Pareto set ringed in red."""
+    rows = np.flatnonzero(result.has_result)
+    front = np.flatnonzero(result.has_result & result.pareto)
+    energy = _values(result, "energy", rows)
+    points = {
+        "type": "scatter",
+        "mode": "markers",
+        "name": f"designs ({len(rows)} of {len(result.designs)})",
+        "x": _values(result, "mtd", rows),
+        "y": _values(result, "ri", rows),
+        "text": _hover(result, rows),
+        "hovertemplate": "%{text}<br>MTD %{x:.4g} mm, RI %{y:.4g} m/s²<extra></extra>",
+        "marker": {
+            "color": energy,
+            "colorscale": "Viridis",
+            "size": 7,
+            "colorbar": {"title": {"text": axis_title("energy"), "side": "right"}, "thickness": 12},
+        },
+    }
+    ringed = {
+        "type": "scatter",
+        "mode": "markers",
+        "name": f"Pareto set ({len(front)})",
+        "x": _values(result, "mtd", front),
+        "y": _values(result, "ri", front),
+        "text": _hover(result, front),
+        "hovertemplate": "%{text}<extra>Pareto set</extra>",
+        "marker": {"color": "rgba(0,0,0,0)", "size": 13, "line": {"color": _RED, "width": 2}},
+    }
+    goals = ", ".join(o.text for o in result.study.objectives)
+    layout = {
+        "title": {
+            "text": f"{study_title(result)}<br><sub>Pareto set over {goals} "
+            f"(done {result.n_done}/{len(result.runs)} runs)</sub>",
+            "font": {"size": 11},
+            "x": 0.02,
+            "xanchor": "left",
+        },
+        "xaxis": {"title": {"text": axis_title("mtd")}, "showgrid": True},
+        "yaxis": {"title": {"text": axis_title("ri")}, "showgrid": True},
+        "legend": {"orientation": "h", "yref": "container", "y": 0.0, "yanchor": "bottom"},
+        "paper_bgcolor": "white",
+        "plot_bgcolor": "white",
+        "font": {"size": 10},
+        "margin": {"l": 55, "r": 10, "t": 50, "b": 70, "autoexpand": False},
+        "meta": meta,
+    }
+    return {"data": [points, ringed], "layout": layout}

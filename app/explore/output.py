@@ -1,0 +1,98 @@
+"""The files of a design study: ``designs`` and ``runs`` as CSV and Parquet, ``pareto.html``.
+
+* ``designs.csv`` / ``designs.parquet`` — a row per design (by id):
+  :func:`model.study_results.design_table`;
+* ``runs.csv`` / ``runs.parquet`` — a row per run (by id): :func:`model.study_results.run_table`;
+* ``pareto.html`` — the scatter matrix of the objectives with the Pareto set highlighted
+  (plotly.js is embedded: the file opens offline).
+
+CSV cells: numbers in Python's shortest round-trip form (``repr``: read back, they are the same
+floats), ``true``/``false``, an empty cell where a value is missing (a design without results).
+Parquet columns are typed (int64, double with nulls, bool, string). Neither depends on the
+order the runs finished in.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import plotly.graph_objects as go
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from app.explore.figures import pareto_matrix_spec
+from model.study_results import StudyResult, design_table, run_table
+
+__all__ = ["StudyFiles", "write_study", "write_table_csv", "csv_cell"]
+
+
+@dataclass(frozen=True)
+class StudyFiles:
+    """Paths of the files :func:`write_study` wrote."""
+
+    designs_csv: Path
+    designs_parquet: Path
+    runs_csv: Path
+    runs_parquet: Path
+    pareto_html: Path
+
+
+def csv_cell(value: Any) -> str:
+    """One CSV cell: ``repr`` of a float, ``true``/``false``, "" for None."""
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def write_table_csv(path: Path, table: dict[str, list[Any]]) -> None:
+    """Write ``{column: values}`` as CSV with a header row (``\\n`` line ends)."""
+    columns = list(table)
+    n = len(next(iter(table.values()))) if table else 0
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        writer = csv.writer(fh, lineterminator="\n")
+        writer.writerow(columns)
+        for k in range(n):
+            writer.writerow([csv_cell(table[c][k]) for c in columns])
+
+
+def _write_parquet(path: Path, table: dict[str, list[Any]]) -> None:
+    pq.write_table(pa.table(table), path)
+
+
+def write_study(
+    out_dir: str | os.PathLike[str], result: StudyResult, generations: bool = False
+) -> StudyFiles:
+    """Write every file of ``result`` into ``out_dir`` (created if needed); ``generations``
+    adds the ``generation`` column of a search to the designs.
+
+    Raises
+    ------
+    OSError
+        If the directory or a file cannot be written.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    files = StudyFiles(
+        designs_csv=out / "designs.csv",
+        designs_parquet=out / "designs.parquet",
+        runs_csv=out / "runs.csv",
+        runs_parquet=out / "runs.parquet",
+        pareto_html=out / "pareto.html",
+    )
+    designs = design_table(result, generations=generations)
+    runs = run_table(result)
+    write_table_csv(files.designs_csv, designs)
+    _write_parquet(files.designs_parquet, designs)
+    write_table_csv(files.runs_csv, runs)
+    _write_parquet(files.runs_parquet, runs)
+    figure = go.Figure(pareto_matrix_spec(result))
+    figure.write_html(files.pareto_html, include_plotlyjs=True, full_html=True)
+    return files

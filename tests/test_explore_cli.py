@@ -1,0 +1,211 @@
+"""``emd-lab explore`` (app/cli/explore.py on app/explore/): files, agreement with
+``emd-lab sim``, the same files on 1 and 2 workers and on an external cluster, bad input."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+from distributed import Client
+
+from app.cli.main import main
+from model.sim_metrics import METRIC_KEYS
+from tests.server_harness import REPO, free_port
+from tests.test_study_pareto import brute_force
+
+STUDY = ["--strategy", "hybrid", "--param", "alpha=0:1", "--param", "ka=5e4:2e6:log"]
+SMALL = [*STUDY, "--samples", "6", "--seeds", "2", "--duration", "2", "--road", "D"]
+FILES = ("designs.csv", "designs.parquet", "runs.csv", "runs.parquet", "pareto.html")
+
+
+def explore(capsys: pytest.CaptureFixture[str], out: Path, *args: str) -> dict:
+    assert main(["explore", *args, "--out", str(out), "--json"]) == 0
+    stdout, _ = capsys.readouterr()
+    return json.loads(stdout)
+
+
+def read_csv(path: Path) -> list[dict[str, str]]:
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def cell(text: str) -> float:
+    return float(text) if text else math.nan
+
+
+# ----------------------------------------------------------------------------- bad input
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--param", "foo=1:2"], "unknown parameter 'foo'"),
+        (["--param", "alpha=0:2"], "alpha = 2 is out of range"),
+        (["--param", "alpha=1:0"], "is empty"),
+        (["--param", "R_c=1:5"], "R_c = 1 Ω is out of range"),
+        (["--param", "alpha"], "a range is NAME=LO:HI"),
+        ([*STUDY, "--samples", "0"], "samples = 0 is out of range"),
+        ([*STUDY, "--seeds", "0"], "seeds = 0 is out of range"),
+        ([*STUDY, "--objectives", "ri,comfort"], "unknown objective 'comfort'"),
+        ([*STUDY, "--sampler", "halton"], "unknown sampler 'halton'"),
+        ([*STUDY, "--road", "Z"], "a study runs on a synthesised road"),
+        ([*STUDY, "--strategy", "bang"], "unknown controller 'bang'"),
+        ([*STUDY, "--duration", "1"], "duration = 1 s is out of range"),
+        ([*STUDY, "--generations", "3"], "--generations needs --optimize"),
+        ([*STUDY, "--optimize", "--generations", "0"], "--generations = 0 is out of range"),
+        ([*STUDY, "--workers", "0"], "--workers = 0 is out of range"),
+        ([*STUDY, "--set", "R_min=9"], "R_min = 9 Ω is out of range"),
+        ([*STUDY, "--scheduler", "no-port"], "missing port number"),
+        (["--strategy", "hybrid"], "give at least one --param"),
+    ],
+)
+def test_bad_input_exits_2_with_one_line(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, args: list[str], message: str
+) -> None:
+    assert main(["explore", *args, "--out", str(tmp_path / "out")]) == 2
+    out, err = capsys.readouterr()
+    assert out == ""
+    lines = err.strip().splitlines()
+    assert lines[-1].startswith("emd-lab explore: error: "), err
+    assert message in lines[-1]
+    assert "Traceback" not in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_argparse_errors_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
+    for args in (STUDY, [*STUDY, "--out", "x", "--samples", "many"]):  # --out missing; not int
+        with pytest.raises(SystemExit) as info:
+            main(["explore", *args])
+        assert info.value.code == 2
+        assert "Traceback" not in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_an_unreachable_scheduler_exits_2_after_a_few_seconds(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    t0 = time.monotonic()
+    args = [*SMALL, "--scheduler", f"tcp://127.0.0.1:{free_port()}", "--out", str(tmp_path)]
+    assert main(["explore", *args]) == 2
+    assert time.monotonic() - t0 < 15
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1].startswith("emd-lab explore: error: cannot use the scheduler at tcp://"), err
+    assert "Traceback" not in "".join(err)
+
+
+# ----------------------------------------------------------------------------- results
+@pytest.mark.slow
+def test_study_files_and_agreement_with_emd_lab_sim(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    summary = explore(capsys, tmp_path, *SMALL, "--workers", "1", "--seed", "4")
+    assert {p.name for p in tmp_path.iterdir()} >= set(FILES)
+    assert summary["n_designs"] == 6 and summary["n_runs"] == 12 and summary["workers"] == 1
+    assert summary["runs_per_s"] > 0 and summary["wall_s"] > 0
+    designs, runs = read_csv(tmp_path / "designs.csv"), read_csv(tmp_path / "runs.csv")
+    assert [int(r["design"]) for r in designs] == list(range(6))
+    assert summary["pareto"] == [int(r["design"]) for r in designs if r["pareto"] == "true"]
+    assert len(runs) == 12 and {int(r["seed"]) for r in runs} == set(summary["road_seeds"])
+    for row in runs[::5]:  # the run, redone by `emd-lab sim` with its parameters and seed
+        sets = [f"--set={n}={row[n]}" for n in ("alpha", "ka")]
+        args = ["--controller", "hybrid", "--road", "D", "--duration", "2", *sets]
+        assert main(["sim", *args, "--seed", row["seed"], "--json"]) == 0
+        reference = json.loads(capsys.readouterr().out)
+        for key in METRIC_KEYS:
+            assert float(row[key]) == pytest.approx(reference[key], rel=1e-12, abs=1e-300), key
+    for d in designs:  # the per-design means are the means of its runs
+        mine = [r for r in runs if r["design"] == d["design"]]
+        for key in ("ride_index_m_s2", "energy_capacitor_j"):
+            mean = np.mean([float(r[key]) for r in mine])
+            assert float(d[f"{key}_mean"]) == pytest.approx(mean, rel=1e-12)
+            assert float(d[f"{key}_lo"]) <= mean <= float(d[f"{key}_hi"])
+    table = pq.read_table(tmp_path / "designs.parquet").to_pylist()
+    assert [r["pareto"] for r in table] == [d["pareto"] == "true" for d in designs]
+    assert "plotly" in (tmp_path / "pareto.html").read_text()[:20000].lower()
+
+
+@pytest.mark.slow
+def test_pareto_flags_in_the_file_equal_brute_force(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    objectives = "mst,-energy,ri"
+    explore(capsys, tmp_path, *SMALL, "--samples", "12", "--objectives", objectives)
+    designs = read_csv(tmp_path / "designs.csv")
+    keys = ["max_suspension_travel_m", "energy_capacitor_j", "ride_index_m_s2"]
+    values = np.array([[cell(d[f"{k}_mean"]) for k in keys] for d in designs])
+    flags = [d["pareto"] == "true" for d in designs]
+    assert flags == brute_force(values, [False, True, False])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "search", [[], ["--optimize", "--generations", "2"]], ids=["sample", "nsga2"]
+)
+def test_one_and_two_workers_write_the_same_files(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, search: list[str]
+) -> None:
+    args = [*SMALL, "--param", "R_min=1:4", "--param", "R_c=1.2:5", *search]  # some invalid
+    one = explore(capsys, tmp_path / "one", *args, "--workers", "1")
+    two = explore(capsys, tmp_path / "two", *args, "--workers", "2")
+    assert (one["workers"], two["workers"]) == (1, 2)
+    assert one["pareto"] == two["pareto"] and one["n_runs"] == two["n_runs"]
+    for name in ("designs.csv", "runs.csv"):
+        assert (tmp_path / "one" / name).read_bytes() == (tmp_path / "two" / name).read_bytes()
+    for name in ("designs.parquet", "runs.parquet"):
+        assert pq.read_table(tmp_path / "one" / name).equals(pq.read_table(tmp_path / "two" / name))
+    designs = read_csv(tmp_path / "one" / "designs.csv")
+    invalid = [d for d in designs if d["valid"] == "false"]
+    assert invalid and all("R_c" in d["reason"] or "R_min" in d["reason"] for d in invalid)
+    if search:
+        generations = {int(d["generation"]) for d in designs}
+        assert generations == {0, 1} and len(designs) > 6
+
+
+# ----------------------------------------------------------------------------- external cluster
+def _start(args: list[str], log: Path) -> subprocess.Popen[bytes]:
+    env = {**os.environ, "PYTHONPATH": str(REPO)}  # the worker imports this checkout
+    with open(log, "wb") as fh:
+        return subprocess.Popen(args, cwd=REPO, stdout=fh, stderr=subprocess.STDOUT, env=env)
+
+
+@pytest.mark.slow
+def test_an_external_scheduler_and_worker_give_the_embedded_result(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    dask = str(Path(sys.executable).with_name("dask"))
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    procs = [
+        _start(
+            [dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+            tmp_path / "scheduler.log",
+        )
+    ]
+    try:
+        procs.append(
+            _start(
+                [dask, "worker", address, "--nworkers", "1", "--nthreads", "1", "--no-dashboard"],
+                tmp_path / "worker.log",
+            )
+        )
+        with Client(address, timeout=30) as client:
+            client.wait_for_workers(1, timeout=60)
+        monkeypatch.setenv("DASK_SCHEDULER_ADDRESS", address)  # the environment names it
+        external = explore(capsys, tmp_path / "external", *SMALL)
+        monkeypatch.delenv("DASK_SCHEDULER_ADDRESS")
+        embedded = explore(capsys, tmp_path / "embedded", *SMALL, "--workers", "2")
+    finally:
+        for proc in reversed(procs):  # the worker, then the scheduler, by their ids
+            proc.terminate()
+            proc.wait(timeout=30)
+    assert external["workers"] == 1 and external["pareto"] == embedded["pareto"]
+    for name in ("designs.csv", "runs.csv"):
+        ext = (tmp_path / "external" / name).read_bytes()
+        assert ext == (tmp_path / "embedded" / name).read_bytes()
