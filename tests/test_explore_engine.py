@@ -1,0 +1,108 @@
+"""The Dask engine of studies (app/explore/engine.py): progress, cancel, task size, the
+workers' numba cache."""
+
+from __future__ import annotations
+
+import os
+import threading
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from app.explore import engine as engine_module
+from app.explore.engine import (
+    RUN_COST_S_PER_SIMULATED_S,
+    Engine,
+    StudyCancelledError,
+    run_study,
+    runs_per_task,
+    worker_environment,
+)
+from model.study import Study, parse_range
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def engine() -> Iterator[Engine]:
+    with Engine(workers=1) as e:
+        yield e
+
+
+def _scheduler_tasks(engine: Engine) -> int:
+    return int(engine.client.run_on_scheduler(lambda dask_scheduler: len(dask_scheduler.tasks)))
+
+
+def test_progress_counts_every_run_and_snapshots_fill_in(engine: Engine) -> None:
+    study = Study((parse_range("alpha=0:1"),), duration_s=2.0, n_seeds=2, samples=60)
+    seen: list[tuple[int, int, int]] = []
+
+    def progress(done: int, total: int, snapshot) -> None:
+        seen.append((done, total, int(snapshot().has_result.sum())))
+
+    result = run_study(engine, study, progress)
+    assert result.complete and len(result.runs) == 120
+    assert len(seen) == -(-120 // runs_per_task(2.0))  # one call per batch
+    assert [t for _, t, _ in seen] == [120] * len(seen)
+    done = [d for d, _, _ in seen]
+    assert done == sorted(done) and done[-1] == 120
+    assert seen[-1][2] == 60 and seen[0][2] < 60  # designs appear as their runs finish
+
+
+def test_cancel_stops_the_outstanding_tasks(engine: Engine) -> None:
+    study = Study((parse_range("alpha=0:1"),), duration_s=10.0, n_seeds=1, samples=600)
+    started = threading.Event()
+    errors: list[BaseException] = []
+
+    def progress(done: int, total: int, snapshot) -> None:
+        started.set()
+
+    def work() -> None:
+        try:
+            run_study(engine, study, progress)
+        except BaseException as exc:
+            errors.append(exc)
+
+    thread = threading.Thread(target=work)
+    thread.start()
+    assert started.wait(60)
+    t0 = time.monotonic()
+    engine.cancel()
+    thread.join(30)
+    assert not thread.is_alive() and time.monotonic() - t0 < 5
+    assert len(errors) == 1 and isinstance(errors[0], StudyCancelledError)
+    deadline = time.monotonic() + 10
+    while _scheduler_tasks(engine) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert _scheduler_tasks(engine) == 0  # nothing outstanding on the cluster
+    with pytest.raises(StudyCancelledError):  # the engine stays cancelled …
+        run_study(engine, Study((parse_range("alpha=0:1"),), duration_s=2.0, samples=2))
+    engine.reset_cancel()  # … until reset
+    assert run_study(engine, Study((parse_range("alpha=0:1"),), duration_s=2.0, samples=2)).complete
+
+
+def test_the_cluster_has_one_single_threaded_worker_per_requested_process(engine: Engine) -> None:
+    assert engine.n_workers == 1
+    info = engine.client.scheduler_info()["workers"]
+    assert [w["nthreads"] for w in info.values()] == [1]
+
+
+@pytest.mark.parametrize("duration", [1.5, 2.0, 10.0, 60.0, 600.0])
+def test_a_task_holds_at_least_100_ms_of_runs(duration: float) -> None:
+    n = runs_per_task(duration)
+    assert n * RUN_COST_S_PER_SIMULATED_S * duration >= 0.1
+    assert n == 1 or (n - 1) * RUN_COST_S_PER_SIMULATED_S * duration < 0.2
+
+
+def test_workers_get_a_writable_numba_cache(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "cache"))
+    assert worker_environment() == {"NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    monkeypatch.setenv("NUMBA_CACHE_DIR", "/proc/not-writable")
+    monkeypatch.setattr(engine_module, "_writable", lambda path: path.startswith(str(tmp_path)))
+    monkeypatch.setattr(engine_module.tempfile, "gettempdir", lambda: str(tmp_path))
+    env = worker_environment()
+    assert env == {"NUMBA_CACHE_DIR": os.path.join(str(tmp_path), f"emd-lab-numba-{os.getuid()}")}
