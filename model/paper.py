@@ -2,19 +2,39 @@
 
 Results are plain tables (``dict`` of equal-length numpy columns) so that they can be written
 as CSV, plotted, and judged by :mod:`model.claims` without any plotting library.
+
+The frequency sweeps (smooth highway, Eq. 11) are deterministic and cheap; they run over a wide,
+fine grid (R 0.5–30 Ω, L_i 0.5–50 mH) that contains the paper's operating range (R 1–20 Ω,
+L_i 0.5–10 mH) so that the claims can be judged inside the range and the place where a wider
+sweep breaks them located. The time-domain comparison runs every configuration on
+independent synthesised roads of one ISO class: by the amplitude homogeneity of the model
+(MODEL.md §3) another class would scale every metric of a seed by the same factor and give the
+same rankings, so independence comes from seeds and speeds only.
+
+The record length is a condition of the experiment, not only a numerical resolution: the
+capacitor starts empty (E(0) = 0) and charges throughout a run (E still grows after 60 s), and
+while it charges the regenerating circuit damps less. So the comparisons between strategies
+move with the record length; the quick plan keeps the full plan's record length and uses fewer
+seeds.
 """
 
 from __future__ import annotations
 
+import itertools
+import math
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from model.params import SuspensionParams
 from model.road import road_spectrum
 from model.scenario import Scenario
 from model.sim_metrics import welch_psds
+from model.simulation import SimulationResult
 from model.spectral import sweep
 
 __all__ = [
@@ -24,7 +44,15 @@ __all__ = [
     "frequency_sweeps",
     "time_comparison",
     "CONFIGS",
+    "ALPHA_CONFIGS",
     "config_scenario",
+    "SWEEP_ROAD",
+    "RUN_COLUMNS",
+    "R_RANGE_OHM",
+    "LI_RANGE_H",
+    "QUICK_SEEDS",
+    "QUICK_TIME_STEP_S",
+    "FULL_SEEDS",
 ]
 
 Table = dict[str, np.ndarray]
@@ -36,6 +64,30 @@ CONFIGS: tuple[str, ...] = (
 )
 """Configurations of Figs. 13–16: the passive EMD (R = 5.5 Ω), SAEMSS-A for α = 0 … 1,
 SAEMSS-B."""
+ALPHA_CONFIGS: tuple[str, ...] = tuple(c for c in CONFIGS if c.startswith("A "))
+"""The SAEMSS-A configurations, α = 0, 0.2, …, 1."""
+SWEEP_ROAD = "smooth-highway"
+"""Road of Figs. 4–9 (C_sp = 4.8e-7, N = 2.1)."""
+R_RANGE_OHM = (1.0, 20.0)
+"""The paper's operating range of R, Figs. 4–6 [Ω]."""
+LI_RANGE_H = (0.5e-3, 10e-3)
+"""The paper's operating range of L_i, Figs. 7–9 [H]."""
+RUN_COLUMNS: tuple[str, ...] = (
+    "road",
+    "speed_m_s",
+    "seed",
+    "config",
+    "alpha",
+    "ride_index_m_s2",
+    "mst_m",
+    "mtd_m",
+    "capacitor_voltage_final_v",
+    "current_rms_a",
+    "energy_mechanical_in_j",
+    "energy_resistor_j",
+    "energy_capacitor_j",
+)
+"""Columns of the time-domain runs table (one row per simulation)."""
 
 
 @dataclass(frozen=True)
@@ -47,47 +99,81 @@ class ExperimentPlan:
     sweep_speeds_m_s : tuple of float
         Speeds of Figs. 4–9 [m/s].
     r_values_ohm, li_values_h : ndarray
-        Swept R [Ω] (Figs. 4–6, L_i = 2 mH) and L_i [H] (Figs. 7–9, R = 5.5 Ω).
-    roads : tuple of str
-        ISO 8608 classes of the time-domain stand-in roads.
+        Swept R [Ω] (Figs. 4–6, L_i = 2 mH) and L_i [H] (Figs. 7–9, R = 5.5 Ω): a wide grid
+        that contains the operating range and its end points.
+    r_range_ohm, li_range_h : (float, float)
+        The paper's operating range of R [Ω] and L_i [H]; the claims are judged inside it.
+    road : str
+        ISO 8608 class of the time-domain stand-in roads.
     time_speeds_m_s : tuple of float
         Speeds of Figs. 13–18 [m/s].
     seeds : tuple of int
-        Road seeds; every verdict rests on all of them.
+        Road seeds, the same at every speed; each (speed, seed) is one independent road.
     duration_s, settle_s : float
         Record length and settling time [s].
+    time_step_s : float or None
+        Integration step [s]; None for the simulation's default.
     """
 
     sweep_speeds_m_s: tuple[float, ...]
-    r_values_ohm: np.ndarray
-    li_values_h: np.ndarray
-    roads: tuple[str, ...]
+    r_values_ohm: NDArray[np.float64]
+    li_values_h: NDArray[np.float64]
+    r_range_ohm: tuple[float, float]
+    li_range_h: tuple[float, float]
+    road: str
     time_speeds_m_s: tuple[float, ...]
     seeds: tuple[int, ...]
     duration_s: float
     settle_s: float
+    time_step_s: float | None = None
 
     @property
     def n_time_runs(self) -> int:
         """Number of simulations of the time-domain comparison."""
-        return len(self.roads) * len(self.time_speeds_m_s) * len(self.seeds) * len(CONFIGS)
+        return len(self.time_speeds_m_s) * len(self.seeds) * len(CONFIGS)
+
+
+def _grid(points: tuple[float, ...], ratio: float) -> NDArray[np.float64]:
+    """Geometric grid through every one of ``points`` (ascending), steps at most ``ratio``."""
+    pieces = [np.array([points[0]])]
+    for lo, hi in itertools.pairwise(points):
+        n = max(math.ceil(math.log(hi / lo) / math.log(ratio)), 1)
+        pieces.append(np.geomspace(lo, hi, n + 1)[1:])
+    return np.concatenate(pieces)
+
+
+QUICK_SEEDS = 25
+"""Road seeds per speed of the quick plan."""
+QUICK_TIME_STEP_S = 3.6e-4
+"""Integration step of the quick plan [s]: just under the coil time constant L_i/R_max =
+0.36 ms that bounds the step of the switching laws (see :mod:`model.simulation`), 24 steps per
+period of the highest road frequency (2.83 cycles/m at 40 m/s, 113 Hz). RI, MST, MTD and E move
+by < 0.1 % against the default 0.2 ms step (tests/test_claims.py checks the verdicts agree)."""
+FULL_SEEDS = 40
+"""Road seeds per speed of the full plan."""
 
 
 def plan(quick: bool = False) -> ExperimentPlan:
-    """The reproduction plan: ISO B, C, D at 36 and 72 km/h with 3 seeds each.
+    """The reproduction plan: ISO C roads at 36, 72, 108, 144 km/h, 20 s records.
 
-    ``quick`` keeps every condition and seed but uses coarser sweeps and 6 s records.
+    Both plans sweep R over 0.5–30 Ω and L_i over 0.5–50 mH in steps of ≤ 2.5 % (cheap and
+    deterministic) and run every configuration on every road; ``quick`` uses
+    :data:`QUICK_SEEDS` seeds per speed instead of :data:`FULL_SEEDS` and the integration step
+    :data:`QUICK_TIME_STEP_S` (the record length stays: it changes the comparisons, see the
+    module docstring).
     """
-    n_r, n_li = (12, 8) if quick else (40, 25)
     return ExperimentPlan(
         sweep_speeds_m_s=(10.0, 20.0, 30.0, 40.0),
-        r_values_ohm=np.geomspace(0.5, 30.0, n_r),
-        li_values_h=np.geomspace(0.5e-3, 50e-3, n_li),
-        roads=("B", "C", "D"),
-        time_speeds_m_s=(10.0, 20.0),
-        seeds=(0, 1, 2),
-        duration_s=6.0 if quick else 20.0,
-        settle_s=1.0 if quick else 2.0,
+        r_values_ohm=_grid((0.5, 1.0, 5.5, 20.0, 30.0), 1.025),
+        li_values_h=_grid((0.5e-3, 2e-3, 10e-3, 50e-3), 1.025),
+        r_range_ohm=R_RANGE_OHM,
+        li_range_h=LI_RANGE_H,
+        road="C",
+        time_speeds_m_s=(10.0, 20.0, 30.0, 40.0),
+        seeds=tuple(range(QUICK_SEEDS if quick else FULL_SEEDS)),
+        duration_s=20.0,
+        settle_s=1.0,
+        time_step_s=QUICK_TIME_STEP_S if quick else None,
     )
 
 
@@ -121,11 +207,12 @@ def frequency_sweeps(
     Returns
     -------
     dict
-        ``"R"``: columns R_ohm, speed_m_s, ride_index_m_s2, max_psd_suspension_travel,
-        max_psd_tyre_deflection (L_i = 2 mH); ``"Li"``: the same with Li_h (R = 5.5 Ω).
+        ``"R"``: columns R_ohm [Ω], speed_m_s [m/s], ride_index_m_s2 [m/s²],
+        max_psd_suspension_travel, max_psd_tyre_deflection [m²/(rad/s)] (L_i = 2 mH);
+        ``"Li"``: the same with Li_h [H] (R = 5.5 Ω).
     """
     p = SuspensionParams() if params is None else params
-    road = road_spectrum("smooth-highway")
+    road = road_spectrum(SWEEP_ROAD)
     out: dict[str, Table] = {}
     for name, values, base in (
         ("R", exp.r_values_ohm, p.replace(Li=0.002)),
@@ -143,13 +230,81 @@ def frequency_sweeps(
     return out
 
 
+@dataclass(frozen=True)
+class _Run:
+    """One simulation of the comparison and what it returns."""
+
+    speed: float
+    seed: int
+    config: str
+    keep: bool  # keep E(t) and the PSDs (Figs. 16–18)
+
+
+def _simulate(exp: ExperimentPlan, params: SuspensionParams, run: _Run) -> dict[str, Any]:
+    """Metrics of one run (a row of the runs table) and, if asked, its E(t) and PSDs."""
+    base = Scenario(
+        params=params.replace(speed=run.speed),
+        road=exp.road,
+        seed=run.seed,
+        duration_s=exp.duration_s,
+        settle_s=exp.settle_s,
+    )
+    scenario, alpha = config_scenario(run.config, base)
+    result = scenario.simulate(exp.time_step_s)
+    m = scenario.metrics(result)
+    k0 = int(np.searchsorted(result.time_s, exp.settle_s))
+    row = (
+        exp.road,
+        run.speed,
+        run.seed,
+        run.config,
+        alpha,
+        m.ride_index_m_s2,
+        m.max_suspension_travel_m,
+        m.max_tyre_deflection_m,
+        m.capacitor_voltage_final_v,
+        float(np.sqrt(np.mean(result.current_a[k0:] ** 2))),
+        m.energy_mechanical_in_j,
+        m.energy_resistor_j,
+        m.energy_capacitor_j,
+    )
+    out: dict[str, Any] = {"row": row}
+    if run.keep:
+        out |= _kept_series(result, run.config, exp.settle_s)
+    return out
+
+
+def _kept_series(result: SimulationResult, config: str, settle_s: float) -> dict[str, Table]:
+    """E(t) decimated to 50 Hz (Fig. 16) and, for PEMSS, A (α = 1) and B, the PSDs (17, 18)."""
+    step = max(round(0.02 / result.time_step_s), 1)
+    t = result.time_s[::step]
+    out = {
+        "voltage": {
+            "config": np.full(t.size, config),
+            "time_s": t,
+            "capacitor_v": result.capacitor_v[::step],
+        }
+    }
+    if config in ("PEMSS", "A alpha=1.0", "B"):
+        w = welch_psds(result, settle_s)
+        keep = (w.freq_hz > 0) & (w.freq_hz <= 30.0)
+        out["psd"] = {
+            "config": np.full(int(keep.sum()), config),
+            "freq_hz": w.freq_hz[keep],
+            "body_acc_psd": w.body_acc[keep],
+            "current_psd": w.current[keep],
+        }
+    return out
+
+
 def time_comparison(
     exp: ExperimentPlan,
     params: SuspensionParams | None = None,
     progress: Callable[[int], None] | None = None,
-    psd_condition: tuple[str, float, int] = ("C", 20.0, 0),
+    psd_condition: tuple[float, int] = (20.0, 0),
+    workers: int = 1,
 ) -> tuple[Table, Table, Table]:
-    """Data of Figs. 13–18: every configuration on every stand-in road, speed and seed.
+    """Data of Figs. 13–18: every configuration on every stand-in road (speed and seed).
 
     Parameters
     ----------
@@ -159,92 +314,53 @@ def time_comparison(
         R_max = 5.5 Ω, R_c = 1.5 Ω).
     progress : callable, optional
         Called with 1 after each simulation.
-    psd_condition : (road, speed, seed)
-        The run whose PSDs and E(t) are kept (Figs. 16–18).
+    psd_condition : (speed [m/s], seed)
+        The road whose PSDs and E(t) are kept (Figs. 16–18).
+    workers : int
+        Simulations run at once in threads (the compiled loop releases the GIL); the tables do
+        not depend on it.
 
     Returns
     -------
     runs : Table
-        One row per simulation: road, speed_m_s, seed, config, alpha, ride_index_m_s2,
-        mst_m, mtd_m, capacitor_voltage_final_v, current_rms_a, energy_mechanical_in_j,
-        energy_resistor_j, energy_capacitor_j.
+        One row per simulation, columns :data:`RUN_COLUMNS`: road, speed_m_s [m/s], seed,
+        config, alpha, ride_index_m_s2 [m/s²], mst_m, mtd_m [m], capacitor_voltage_final_v
+        [V], current_rms_a [A], energy_mechanical_in_j, energy_resistor_j,
+        energy_capacitor_j [J].
     psds : Table
-        Welch PSDs of body acceleration and current for PEMSS, A (α = 1) and B (Figs. 17, 18):
-        config, freq_hz, body_acc_psd, current_psd.
+        Welch PSDs of body acceleration [(m/s²)²/Hz] and current [A²/Hz] for PEMSS, A (α = 1)
+        and B (Figs. 17, 18): config, freq_hz, body_acc_psd, current_psd.
     voltage : Table
         E(t) of every configuration for ``psd_condition`` (Fig. 16): config, time_s,
         capacitor_v (decimated to 50 Hz).
     """
     p = SuspensionParams() if params is None else params
-    rows: dict[str, list] = {
-        k: []
-        for k in (
-            "road",
-            "speed_m_s",
-            "seed",
-            "config",
-            "alpha",
-            "ride_index_m_s2",
-            "mst_m",
-            "mtd_m",
-            "capacitor_voltage_final_v",
-            "current_rms_a",
-            "energy_mechanical_in_j",
-            "energy_resistor_j",
-            "energy_capacitor_j",
-        )
+    jobs = [
+        _Run(speed, seed, config, (speed, seed) == psd_condition)
+        for speed in exp.time_speeds_m_s
+        for seed in exp.seeds
+        for config in CONFIGS
+    ]
+
+    def one(run: _Run) -> dict[str, Any]:
+        out = _simulate(exp, p, run)
+        if progress is not None:
+            progress(1)
+        return out
+
+    if workers > 1:
+        with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="paper-run") as pool:
+            results = list(pool.map(one, jobs))
+    else:
+        results = [one(run) for run in jobs]
+    runs = {
+        k: np.asarray(col)
+        for k, col in zip(RUN_COLUMNS, zip(*(r["row"] for r in results), strict=True), strict=True)
     }
-    psd_rows: dict[str, list] = {"config": [], "freq_hz": [], "body_acc_psd": [], "current_psd": []}
-    volt_rows: dict[str, list] = {"config": [], "time_s": [], "capacitor_v": []}
-    for road in exp.roads:
-        for speed in exp.time_speeds_m_s:
-            for seed in exp.seeds:
-                base = Scenario(
-                    params=p.replace(speed=speed),
-                    road=road,
-                    seed=seed,
-                    duration_s=exp.duration_s,
-                    settle_s=exp.settle_s,
-                )
-                for config in CONFIGS:
-                    scenario, alpha = config_scenario(config, base)
-                    result = scenario.simulate()
-                    m = scenario.metrics(result)
-                    k0 = int(np.searchsorted(result.time_s, exp.settle_s))
-                    values = (
-                        road,
-                        speed,
-                        seed,
-                        config,
-                        alpha,
-                        m.ride_index_m_s2,
-                        m.max_suspension_travel_m,
-                        m.max_tyre_deflection_m,
-                        m.capacitor_voltage_final_v,
-                        float(np.sqrt(np.mean(result.current_a[k0:] ** 2))),
-                        m.energy_mechanical_in_j,
-                        m.energy_resistor_j,
-                        m.energy_capacitor_j,
-                    )
-                    for key, value in zip(rows, values, strict=True):
-                        rows[key].append(value)
-                    if (road, speed, seed) == psd_condition:
-                        step = max(round(0.02 / result.time_step_s), 1)
-                        n = result.time_s[::step].size
-                        volt_rows["config"] += [config] * n
-                        volt_rows["time_s"] += result.time_s[::step].tolist()
-                        volt_rows["capacitor_v"] += result.capacitor_v[::step].tolist()
-                        if config in ("PEMSS", "A alpha=1.0", "B"):
-                            w = welch_psds(result, exp.settle_s)
-                            keep = (w.freq_hz > 0) & (w.freq_hz <= 30.0)
-                            psd_rows["config"] += [config] * int(keep.sum())
-                            psd_rows["freq_hz"] += w.freq_hz[keep].tolist()
-                            psd_rows["body_acc_psd"] += w.body_acc[keep].tolist()
-                            psd_rows["current_psd"] += w.current[keep].tolist()
-                    if progress is not None:
-                        progress(1)
-    return _table(rows), _table(psd_rows), _table(volt_rows)
+    return runs, _concat(results, "psd"), _concat(results, "voltage")
 
 
-def _table(rows: dict[str, list]) -> Table:
-    return {k: np.asarray(v) for k, v in rows.items()}
+def _concat(results: list[dict[str, Any]], key: str) -> Table:
+    """The ``key`` tables of the runs that kept one, stacked in run order."""
+    parts = [r[key] for r in results if key in r]
+    return {col: np.concatenate([t[col] for t in parts]) for col in parts[0]}

@@ -8,8 +8,22 @@ from typing import Any
 
 from app.cli import common
 from app.paper.report import reproduce
+from model.paper import plan
 
 __all__ = ["register"]
+
+
+def _description() -> str:
+    full, quick = plan(False), plan(True)
+    kmh = ", ".join(f"{v * 3.6:g}" for v in full.time_speeds_m_s)
+    return (
+        "Compute the data of Figs. 4–9 (PEMSS sweeps over R and L_i on the smooth highway) and "
+        f"Figs. 13–18 (PEMSS, SAEMSS-A for α = 0 … 1, SAEMSS-B on ISO {full.road} roads at "
+        f"{kmh} km/h, {len(full.seeds)} seeds per speed, {full.duration_s:g} s records); judge "
+        "every part of the paper's claims with 95 % intervals (MODEL.md §4 v2); write "
+        f"figNN.html/.png/.csv, sweep_R.csv, sweep_Li.csv, runs.csv and claims.md. --quick: "
+        f"{len(quick.seeds)} seeds per speed, the same verdicts."
+    )
 
 
 def register(sub: Any) -> None:
@@ -18,17 +32,24 @@ def register(sub: Any) -> None:
         sub,
         "reproduce",
         "regenerate the paper's figures (HTML, PNG, CSV) and a claims report",
-        "Compute the data of Figs. 4–9 (PEMSS sweeps over R and L_i on the smooth highway) "
-        "and Figs. 13–18 (PEMSS, SAEMSS-A for α = 0 … 1, SAEMSS-B on ISO B, C, D at 36 and "
-        "72 km/h, 3 seeds each); write figNN.html/.png/.csv, runs.csv and claims.md.",
+        _description(),
     )
     p.add_argument("--out", default="reproduce-out", metavar="DIR", help="output folder")
+    p.add_argument("--quick", action="store_true", help="fewer road seeds, same records")
     p.add_argument(
-        "--quick",
-        action="store_true",
-        help="coarser sweeps and 6 s records (every condition and seed kept)",
+        "--jobs", type=_jobs, default=2, metavar="N", help="simulations at once (default 2)"
     )
     p.set_defaults(handler=_run)
+
+
+def _jobs(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if not 1 <= n <= 64:
+        raise argparse.ArgumentTypeError(f"{n} is out of range: allowed 1 … 64")
+    return n
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -36,5 +57,5 @@ def _run(args: argparse.Namespace) -> int:
         os.makedirs(args.out, exist_ok=True)
     except OSError as exc:
         raise common.UsageError(f"--out {args.out!r}: {exc.strerror}") from None
-    reproduce(args.out, quick=args.quick)
+    reproduce(args.out, quick=args.quick, workers=args.jobs)
     return 0

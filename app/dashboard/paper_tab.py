@@ -171,8 +171,7 @@ class PaperTab:
         else:
             self._status.content = (
                 "Each button sets this tab's controls to the figure's conditions and shows the "
-                "figure, drawn from the experiments this server ran at start "
-                f"({results.elapsed_s:.1f} s)."
+                f"figure, drawn from {results.source} ({results.elapsed_s:.1f} s)."
             )
             self._claims.content = results.claims_markdown
         self._show_figure()

@@ -1,31 +1,62 @@
 """The paper's experiments turned into figures and a claims table, computed once per server.
 
-:func:`compute_paper_results` runs :mod:`model.paper` (``plan(quick=True)``: about 3 s) and
-turns the data into ready-to-send figures (:func:`app.paper.figures.to_plotly`) and the claims
-table (:func:`model.claims.evaluate_claims`). :class:`PaperData` does it in a background thread
+:func:`compute_paper_results` runs the *full* plan of :mod:`model.paper` (every seed; the same
+results as ``emd-lab reproduce`` without ``--quick``) and turns the data into ready-to-send
+figures (:func:`app.paper.figures.to_plotly`) and the claims table
+(:func:`model.claims.evaluate_claims`). :class:`PaperData` does it in a background thread
 started with the server; the result is immutable and shared read-only by every tab, and a tab
-never waits for it: :meth:`PaperData.get` returns None until it is ready and
-:meth:`PaperData.subscribe` calls back when it is.
+never waits for it: :meth:`PaperData.get` returns None until it is ready (the tab says
+"computing…") and :meth:`PaperData.subscribe` calls back when it is.
+
+Disk cache. The experiment tables (sweeps and runs, a few hundred kB) are stored as a ``.npz``
+file keyed by a SHA-256 hash of the code's inputs: the source of every module of ``model/``
+(physics, simulation, plan and claims), the plan itself, the numpy and numba versions and a
+format number. A server start with an unchanged model loads them (well under a second) and
+rebuilds the figures and claims from them; any change to ``model/`` changes the key, so a
+stale table is never shown (old files are left in place; they are small). The first start
+after a change computes the full plan in the background (tens of seconds on 2 cores) and
+stores it. The folder is ``$EMD_LAB_CACHE`` if set (``off`` disables the cache), else
+``$XDG_CACHE_HOME/emd-lab`` or ``~/.cache/emd-lab``. A cache that cannot be read or written
+is logged and ignored.
 """
 
 from __future__ import annotations
 
+import hashlib
+import importlib.metadata
 import json
 import logging
+import os
+import tempfile
 import threading
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
+from pathlib import Path
+
+import numpy as np
 
 from app.paper.figures import FigureSpec, paper_figures, to_plotly
 from app.paper.report import claims_markdown, conditions_text
 from app.plots import PrebuiltFigure
 from model.claims import Claim, evaluate_claims
-from model.paper import frequency_sweeps, plan, time_comparison
+from model.paper import ExperimentPlan, Table, frequency_sweeps, plan, time_comparison
 
-__all__ = ["PaperResults", "PaperData", "compute_paper_results"]
+__all__ = [
+    "PaperResults",
+    "PaperData",
+    "compute_paper_results",
+    "cache_dir",
+    "cache_key",
+    "CACHE_FORMAT",
+]
 
 log = logging.getLogger("emd_lab.dashboard")
+
+CACHE_FORMAT = 1
+"""Version of the cached file's layout (part of the key)."""
+_MODEL_DIR = Path(__file__).resolve().parents[2] / "model"
+_TABLES = ("sweep_R", "sweep_Li", "runs", "psds", "voltage")
 
 
 @dataclass(frozen=True)
@@ -42,13 +73,16 @@ class PaperResults:
     claims_markdown : str
         The claims table with the run's conditions (markdown).
     elapsed_s : float
-        Time the computation took [s].
+        Time the computation (or the load from the cache) took [s].
+    source : str
+        Where the data came from, for the tab's status line (markdown).
     """
 
     figures: dict[str, PrebuiltFigure]
     claims: tuple[Claim, ...]
     claims_markdown: str
     elapsed_s: float
+    source: str = "the experiments this server ran at start"
 
 
 def _paper_figure(spec: FigureSpec) -> PrebuiltFigure:
@@ -64,23 +98,101 @@ def _paper_figure(spec: FigureSpec) -> PrebuiltFigure:
     return PrebuiltFigure(json.loads(fig.to_json()))
 
 
-def compute_paper_results(quick: bool = True) -> PaperResults:
-    """Run the paper's experiments and build the figures and the claims table (~3 s quick)."""
-    t0 = time.perf_counter()
-    exp = plan(quick)
+def cache_dir() -> Path | None:
+    """The cache folder (see the module docstring), or None when the cache is off."""
+    env = os.environ.get("EMD_LAB_CACHE")
+    if env is not None:
+        return None if env.strip().lower() in ("", "off", "0", "no") else Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "emd-lab"
+
+
+def cache_key(exp: ExperimentPlan) -> str:
+    """SHA-256 (hex) of the inputs of the experiment tables: model/ sources, plan, versions."""
+    h = hashlib.sha256(f"emd-lab paper cache {CACHE_FORMAT}\n".encode())
+    for path in sorted(_MODEL_DIR.rglob("*.py")):
+        h.update(path.relative_to(_MODEL_DIR).as_posix().encode() + b"\0")
+        h.update(path.read_bytes() + b"\0")
+    for f in fields(exp):
+        value = getattr(exp, f.name)
+        h.update(f"{f.name}=".encode())
+        h.update(value.tobytes() if isinstance(value, np.ndarray) else repr(value).encode())
+    for package in ("numpy", "numba", "scipy"):
+        h.update(f"{package} {importlib.metadata.version(package)}\n".encode())
+    return h.hexdigest()
+
+
+def _load(path: Path) -> dict[str, Table] | None:
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            out: dict[str, Table] = {name: {} for name in _TABLES}
+            for entry in z.files:
+                table, col = entry.split("/", 1)
+                out[table][col] = z[entry]
+    except FileNotFoundError:
+        return None
+    except (OSError, ValueError, KeyError) as exc:  # a damaged or foreign file: recompute
+        log.warning("paper cache %s is unreadable (%s); recomputing", path, exc)
+        return None
+    return out
+
+
+def _store(path: Path, tables: dict[str, Table]) -> None:
+    arrays = {f"{t}/{c}": np.asarray(v) for t, table in tables.items() for c, v in table.items()}
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.stem, suffix=".tmp")
+        with os.fdopen(fd, "wb") as fh:
+            np.savez(fh, **arrays)  # type: ignore[arg-type]  # numpy's stub: allow_pickle
+        os.replace(tmp, path)
+    except OSError as exc:
+        log.warning("cannot write the paper cache %s (%s)", path, exc)
+
+
+def _tables(exp: ExperimentPlan) -> dict[str, Table]:
     sweeps = frequency_sweeps(exp)
     runs, psds, voltage = time_comparison(exp)
-    figures = {spec.key: _paper_figure(spec) for spec in paper_figures(sweeps, runs, psds, voltage)}
-    claims = tuple(evaluate_claims(sweeps["R"], sweeps["Li"], runs))
+    return {"sweep_R": sweeps["R"], "sweep_Li": sweeps["Li"], "runs": runs, "psds": psds,
+            "voltage": voltage}  # fmt: skip
+
+
+def compute_paper_results(quick: bool = False, cache: bool = True) -> PaperResults:
+    """Run (or load from the disk cache) the paper's experiments; build figures and claims.
+
+    Parameters
+    ----------
+    quick : bool
+        :func:`model.paper.plan`'s quick plan instead of the full one (tests).
+    cache : bool
+        Use the disk cache of the module docstring (load if the key matches, else store).
+    """
+    t0 = time.perf_counter()
+    exp = plan(quick)
+    folder = cache_dir() if cache else None
+    path = None if folder is None else folder / f"paper-{cache_key(exp)[:32]}.npz"
+    tables = None if path is None else _load(path)
+    if path is not None and tables is not None:
+        source = f"the disk cache ({path.name}, keyed by the model's code and the plan)"
+    else:
+        tables = _tables(exp)
+        source = "the experiments this server ran at start"
+        if path is not None:
+            _store(path, tables)
+    sweeps = {"R": tables["sweep_R"], "Li": tables["sweep_Li"]}
+    specs = paper_figures(sweeps, tables["runs"], tables["psds"], tables["voltage"])
+    figures = {spec.key: _paper_figure(spec) for spec in specs}
+    claims = tuple(
+        evaluate_claims(sweeps["R"], sweeps["Li"], tables["runs"], exp.r_range_ohm, exp.li_range_h)
+    )
     elapsed = time.perf_counter() - t0
     markdown = claims_markdown(
         claims,
         conditions_text(exp, quick),
-        source=f"Computed by this server at start ({exp.n_time_runs} simulations and the "
-        f"frequency sweeps, {elapsed:.1f} s).",
+        source=f"Data from {source}: {exp.n_time_runs} simulations and the frequency sweeps "
+        f"({elapsed:.1f} s).",
         heading="####",
     )
-    return PaperResults(figures, claims, markdown, elapsed)
+    return PaperResults(figures, claims, markdown, elapsed, source)
 
 
 class PaperData:
@@ -88,21 +200,22 @@ class PaperData:
 
     Parameters
     ----------
-    quick : bool
-        ``plan(quick=True)``: coarser sweeps, 6 s records (about 3 s in all).
+    quick : bool, optional
+        Ignored, kept for callers that pass it: the tab always shows the full plan (the disk
+        cache of the module docstring makes that cheap after the first start).
     after : threading.Event, optional
         Start computing once this is set (the simulation kernel warmed up).
     compute : callable, optional
-        Replaces :func:`compute_paper_results` (tests).
+        Replaces :func:`compute_paper_results` (tests); called with ``quick=False``.
     """
 
     def __init__(
         self,
-        quick: bool = True,
+        quick: bool | None = None,
         after: threading.Event | None = None,
         compute: Callable[[bool], PaperResults] | None = None,
     ) -> None:
-        self._quick = quick
+        del quick  # the full plan, always (see the class docstring)
         self._after = after
         self._compute = compute or compute_paper_results
         self._lock = threading.Lock()
@@ -122,7 +235,7 @@ class PaperData:
         result: PaperResults | None = None
         error: str | None = None
         try:
-            result = self._compute(self._quick)
+            result = self._compute(False)
         except Exception as exc:  # a bug: every tab says so, the dashboard keeps working
             log.exception("computing the paper's figures failed")
             error = f"{type(exc).__name__}: {exc}"

@@ -13,6 +13,7 @@ import numpy as np
 import plotly.graph_objects as go
 from numpy.typing import NDArray
 
+from model.claims_stats import t_interval
 from model.paper import CONFIGS, Table
 
 __all__ = ["Trace", "FigureSpec", "paper_figures", "to_plotly", "write_png", "FIGURE_TITLES"]
@@ -94,19 +95,19 @@ def _sweep_figures(sweep: Table, key_base: int, x_col: str) -> list[FigureSpec]:
 
 
 def _bar_figure(runs: Table, key: str, col: str, y_title: str, scale: float) -> FigureSpec:
+    """Mean of ``col`` per configuration over the roads of each speed, bars: 95 % t-interval."""
     traces = []
-    conditions = sorted(set(zip(runs["road"], runs["speed_m_s"], strict=True)))
-    for road, speed in conditions:
+    for speed in np.unique(runs["speed_m_s"]):
         mean, low, high = [], [], []
         for cfg in CONFIGS:
-            sel = (runs["road"] == road) & (runs["speed_m_s"] == speed) & (runs["config"] == cfg)
-            vals = np.asarray(runs[col][sel], dtype=float) * scale
-            mean.append(vals.mean())
-            low.append(vals.min())
-            high.append(vals.max())
+            sel = (runs["speed_m_s"] == speed) & (runs["config"] == cfg)
+            ci = t_interval(np.asarray(runs[col][sel], dtype=float) * scale)
+            mean.append(ci.estimate)
+            low.append(ci.low)
+            high.append(ci.high)
         traces.append(
             Trace(
-                f"ISO {road}, {speed * 3.6:g} km/h",
+                f"{speed * 3.6:g} km/h",
                 np.array(CONFIGS),
                 np.array(mean),
                 kind="bar",
@@ -127,15 +128,18 @@ def _by_config(table: Table, key: str, x_col: str, y_col: str, **kw: Any) -> Fig
     return FigureSpec(key, FIGURE_TITLES[key], traces=tuple(traces), data=data, **kw)
 
 
+_OVER_ROADS = "(mean over the roads, bars: 95 % interval)"
+
+
 def paper_figures(
     sweeps: dict[str, Table], runs: Table, psds: Table, voltage: Table
 ) -> list[FigureSpec]:
     """All twelve figures from the outputs of :mod:`model.paper`."""
     figs = _sweep_figures(sweeps["R"], 4, "R_ohm") + _sweep_figures(sweeps["Li"], 7, "Li_h")
     figs += [
-        _bar_figure(runs, "fig13", "ride_index_m_s2", "RI [m/s²] (mean, bars: seed range)", 1.0),
-        _bar_figure(runs, "fig14", "mst_m", "MST [mm] (mean, bars: seed range)", 1e3),
-        _bar_figure(runs, "fig15", "mtd_m", "MTD [mm] (mean, bars: seed range)", 1e3),
+        _bar_figure(runs, "fig13", "ride_index_m_s2", f"RI [m/s²] {_OVER_ROADS}", 1.0),
+        _bar_figure(runs, "fig14", "mst_m", f"MST [mm] {_OVER_ROADS}", 1e3),
+        _bar_figure(runs, "fig15", "mtd_m", f"MTD [mm] {_OVER_ROADS}", 1e3),
         _by_config(voltage, "fig16", "time_s", "capacitor_v", x_title="t [s]", y_title="E [V]"),
         _by_config(
             psds,

@@ -13,7 +13,7 @@ import numpy as np
 from tqdm import tqdm
 
 from app.paper.figures import paper_figures, to_plotly, write_png
-from model.claims import Claim, evaluate_claims
+from model.claims import VERDICT_RULE, Claim, claim_parts, evaluate_claims
 from model.paper import ExperimentPlan, Table, frequency_sweeps, plan, time_comparison
 
 __all__ = [
@@ -50,21 +50,19 @@ def read_table(path: str) -> Table:
     return out
 
 
-_VERDICT_RULE = (
-    "Verdict: *holds* when every comparison agrees with the claim, *partly* when at least "
-    "half do, *does not hold* otherwise."
-)
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|").replace("\n", " ")
 
 
 def _claims_table(claims: Sequence[Claim]) -> str:
-    """The claims as a markdown table: claim, statement, verdict, share, numbers, conditions."""
+    """One markdown row per part of a claim: claim, part, statement, verdict, numbers, breaks."""
     lines = [
-        "| claim | statement | verdict | share agreeing | numbers | conditions |",
+        "| claim | part | statement | verdict | numbers (95 % intervals) | where it breaks |",
         "|---|---|---|---|---|---|",
     ]
-    for c in claims:
-        cells = (c.key, c.text, f"**{c.verdict}**", f"{c.share:.0%}", c.evidence, c.conditions)
-        lines.append("| " + " | ".join(s.replace("|", "\\|") for s in cells) + " |")
+    for p in claim_parts(claims):
+        cells = (p.key, p.part or "—", p.statement, f"**{p.verdict}**", p.evidence, p.breaks)
+        lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
     return "\n".join(lines)
 
 
@@ -74,7 +72,7 @@ def claims_markdown(
     source: str = "Computed by `emd-lab reproduce` from the CSV files beside this report.",
     heading: str = "#",
 ) -> str:
-    """The claims report: one table row per claim with verdict, share and numbers.
+    """The claims report: the conditions, the verdict rule and one table row per claim part.
 
     ``source`` says where the data came from; ``heading`` is the title's markdown level
     (``"####"`` in the dashboard's Paper tab).
@@ -84,31 +82,66 @@ def claims_markdown(
         "",
         conditions,
         "",
-        f"{_VERDICT_RULE} {source}",
+        VERDICT_RULE,
+        "",
+        source,
         "",
         _claims_table(claims),
+        "",
+        "Per claim, the parts combined (holds / does not hold when every part does, partly "
+        "when some part holds or partly holds, else undecided):",
+        "",
+        *(_summary_line(c) for c in claims),
     ]
     return "\n".join(lines) + "\n"
 
 
+def _summary_line(claim: Claim) -> str:
+    parts = f" — {claim.evidence}" if len(claim.parts) > 1 else ""
+    return f"- {claim.key} **{claim.verdict}**{parts}"
+
+
 def conditions_text(exp: ExperimentPlan, quick: bool) -> str:
     """One paragraph naming the conditions of a reproduction run (roads, speeds, seeds, …)."""
+    r_lo, r_hi = exp.r_range_ohm
+    l_lo, l_hi = exp.li_range_h
+    kmh = ", ".join(f"{v * 3.6:g}" for v in exp.time_speeds_m_s)
+    step = "" if exp.time_step_s is None else f", time step {exp.time_step_s * 1e3:g} ms"
     return (
         f"Conditions: Figs. 4–9 on the smooth highway (C_sp = 4.8e-7, N = 2.1) at "
-        f"{', '.join(f'{v * 3.6:g}' for v in exp.sweep_speeds_m_s)} km/h; Figs. 13–18 on ISO "
-        f"8608 classes {', '.join(exp.roads)} at "
-        f"{', '.join(f'{v * 3.6:g}' for v in exp.time_speeds_m_s)} km/h, seeds "
-        f"{', '.join(map(str, exp.seeds))}, {exp.duration_s:g} s records (metrics after "
-        f"{exp.settle_s:g} s), paper parameters (k_a = 200 kN/m, L_i = 2 mH, c_cap = 10 F, "
-        f"R_min = 1.16 Ω, R_max = 5.5 Ω, R_c = 1.5 Ω; PEMSS R = 5.5 Ω)"
-        + (" — quick mode." if quick else ".")
+        f"{', '.join(f'{v * 3.6:g}' for v in exp.sweep_speeds_m_s)} km/h, judged over R = "
+        f"{r_lo:g}–{r_hi:g} Ω and L_i = {l_lo * 1e3:g}–{l_hi * 1e3:g} mH (swept "
+        f"{exp.r_values_ohm.min():g}–{exp.r_values_ohm.max():g} Ω in {exp.r_values_ohm.size} "
+        f"and {exp.li_values_h.min() * 1e3:g}–{exp.li_values_h.max() * 1e3:g} mH in "
+        f"{exp.li_values_h.size} steps). Figs. 13–18 on {len(exp.seeds)} independent "
+        f"ISO 8608 class {exp.road} roads (seeds {exp.seeds[0]}–{exp.seeds[-1]}) at each of "
+        f"{kmh} km/h, {len(exp.seeds) * len(exp.time_speeds_m_s)} roads and "
+        f"{exp.n_time_runs} simulations in all, {exp.duration_s:g} s records (metrics after "
+        f"{exp.settle_s:g} s{step}), paper parameters (k_a = 200 kN/m, L_i = 2 mH, "
+        f"c_cap = 10 F, R_min = 1.16 Ω, R_max = 5.5 Ω, R_c = 1.5 Ω; PEMSS R = 5.5 Ω). One road "
+        f"class is enough: the model is positively homogeneous in road amplitude (MODEL.md §3), "
+        f"so another class scales every metric of a seed by one factor and leaves every "
+        f"ranking and paired ratio as it is."
+        + (" Quick mode: fewer seeds, same record length." if quick else "")
     )
 
 
-def reproduce(out_dir: str, quick: bool = False) -> list[Claim]:
-    """Run the experiments, write every figure (HTML, PNG, CSV), runs.csv and claims.md.
+def reproduce(out_dir: str, quick: bool = False, workers: int = 2) -> list[Claim]:
+    """Run the experiments, write every figure (HTML, PNG, CSV), the tables and claims.md.
 
-    Returns the claims, as also written to ``claims.md``.
+    Parameters
+    ----------
+    out_dir : str
+        Existing folder to write to.
+    quick : bool
+        :func:`model.paper.plan`'s quick plan (fewer seeds).
+    workers : int
+        Simulations at once (threads).
+
+    Returns
+    -------
+    list of Claim
+        The claims, as also written to ``claims.md``.
     """
     t0 = time.perf_counter()
     exp = plan(quick)
@@ -117,7 +150,7 @@ def reproduce(out_dir: str, quick: bool = False) -> list[Claim]:
     with tqdm(total=total, desc="reproduce", unit="step", file=sys.stderr) as bar:
         sweeps = frequency_sweeps(exp)
         bar.update(1)
-        runs, psds, voltage = time_comparison(exp, progress=bar.update)
+        runs, psds, voltage = time_comparison(exp, progress=bar.update, workers=workers)
         write_table(os.path.join(out_dir, "sweep_R.csv"), sweeps["R"])
         write_table(os.path.join(out_dir, "sweep_Li.csv"), sweeps["Li"])
         write_table(os.path.join(out_dir, "runs.csv"), runs)
@@ -127,12 +160,12 @@ def reproduce(out_dir: str, quick: bool = False) -> list[Claim]:
             to_plotly(spec).write_html(base + ".html", include_plotlyjs="directory")
             write_png(spec, base + ".png")
             bar.update(1)
-    claims = evaluate_claims(sweeps["R"], sweeps["Li"], runs)
+    claims = evaluate_claims(sweeps["R"], sweeps["Li"], runs, exp.r_range_ohm, exp.li_range_h)
     conditions = conditions_text(exp, quick)
     with open(os.path.join(out_dir, "claims.md"), "w") as fh:
         fh.write(claims_markdown(claims, conditions))
     elapsed = time.perf_counter() - t0
     print(f"wrote {n_figs} figures, runs.csv and claims.md to {out_dir} in {elapsed:.1f} s")
-    for c in claims:
-        print(f"  {c.key:<4} {c.verdict:<14} {c.text}")
+    for p in claim_parts(claims):
+        print(f"  {p.key:<4} {p.verdict:<14} {p.part or p.statement}")
     return claims
