@@ -26,7 +26,7 @@ from model.claims_stats import (
     ClaimPart,
 )
 from model.claims_time import time_claims
-from model.paper import LI_RANGE_H, R_RANGE_OHM, Table
+from model.paper import LI_RANGE_H, R_RANGE_OHM, ExperimentPlan, Table
 
 __all__ = [
     "Claim",
@@ -43,32 +43,24 @@ __all__ = [
 
 
 def evaluate_claims(
-    sweep_r: Table,
-    sweep_li: Table,
-    runs: Table,
-    r_range_ohm: tuple[float, float] = R_RANGE_OHM,
-    li_range_h: tuple[float, float] = LI_RANGE_H,
+    sweep_r: Table, sweep_li: Table, runs: Table, exp: ExperimentPlan | None = None
 ) -> list[Claim]:
     """Judge C1–C10 from the frequency sweeps (Figs. 4–9) and the time-domain runs (13–18).
 
-    Parameters
-    ----------
-    sweep_r, sweep_li : Table
-        From :func:`model.paper.frequency_sweeps` (or read back from its CSV files).
-    runs : Table
-        From :func:`model.paper.time_comparison` (or its CSV file).
-    r_range_ohm, li_range_h : (float, float)
-        The operating range of R [Ω] and L_i [H] the frequency-domain verdicts are judged on.
+    ``sweep_r``, ``sweep_li`` come from :func:`model.paper.frequency_sweeps` and ``runs``
+    from :func:`model.paper.time_comparison` (or from their CSV files); ``exp`` gives the
+    operating range of R [Ω] and L_i [H] the frequency-domain parts are judged on (default:
+    the paper's, :data:`model.paper.R_RANGE_OHM`, :data:`model.paper.LI_RANGE_H`).
 
     Returns
     -------
     list of Claim
         C1 … C10 in order, each with its parts.
     """
-    return [
-        *frequency_claims(sweep_r, sweep_li, r_range_ohm, li_range_h),
-        *time_claims(runs),
-    ]
+    r_range, li_range = (
+        (R_RANGE_OHM, LI_RANGE_H) if exp is None else (exp.r_range_ohm, exp.li_range_h)
+    )
+    return [*frequency_claims(sweep_r, sweep_li, r_range, li_range), *time_claims(runs)]
 
 
 def claim_parts(claims: Sequence[Claim]) -> list[ClaimPart]:

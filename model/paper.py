@@ -72,22 +72,6 @@ R_RANGE_OHM = (1.0, 20.0)
 """The paper's operating range of R, Figs. 4–6 [Ω]."""
 LI_RANGE_H = (0.5e-3, 10e-3)
 """The paper's operating range of L_i, Figs. 7–9 [H]."""
-RUN_COLUMNS: tuple[str, ...] = (
-    "road",
-    "speed_m_s",
-    "seed",
-    "config",
-    "alpha",
-    "ride_index_m_s2",
-    "mst_m",
-    "mtd_m",
-    "capacitor_voltage_final_v",
-    "current_rms_a",
-    "energy_mechanical_in_j",
-    "energy_resistor_j",
-    "energy_capacitor_j",
-)
-"""Columns of the time-domain runs table (one row per simulation)."""
 
 
 @dataclass(frozen=True)
@@ -238,6 +222,24 @@ class _Run:
     seed: int
     config: str
     keep: bool  # keep E(t) and the PSDs (Figs. 16–18)
+
+
+RUN_COLUMNS: tuple[str, ...] = (
+    "road",
+    "speed_m_s",
+    "seed",
+    "config",
+    "alpha",
+    "ride_index_m_s2",
+    "mst_m",
+    "mtd_m",
+    "capacitor_voltage_final_v",
+    "current_rms_a",
+    "energy_mechanical_in_j",
+    "energy_resistor_j",
+    "energy_capacitor_j",
+)
+"""Columns of the time-domain runs table (one row per simulation)."""
 
 
 def _simulate(exp: ExperimentPlan, params: SuspensionParams, run: _Run) -> dict[str, Any]:

@@ -10,6 +10,8 @@ why the paper's reproduction runs one road class (model/paper.py).
 
 from __future__ import annotations
 
+from dataclasses import fields
+
 import numpy as np
 import pytest
 
@@ -20,17 +22,10 @@ from model.scenario import PROFILE_ROAD, Scenario
 from model.sim_metrics import SimulationMetrics
 from model.simulation import SimulationResult
 
-SERIES = (
-    "zg_m",
-    "zs_m",
-    "zemd_m",
-    "zu_m",
-    "vs_m_s",
-    "vemd_m_s",
-    "vu_m_s",
-    "body_acc_m_s2",
-    "current_a",
-    "capacitor_v",
+SERIES = tuple(  # every displacement, velocity, acceleration, the current and E: degree 1
+    f.name
+    for f in fields(SimulationResult)
+    if f.name.endswith(("_m", "_m_s", "_m_s2", "_a")) or f.name == "capacitor_v"
 )
 METRICS = ("ride_index_m_s2", "max_suspension_travel_m", "max_tyre_deflection_m",
            "capacitor_voltage_final_v")  # fmt: skip
@@ -54,6 +49,10 @@ def _run(base: Scenario, config: str) -> tuple[SimulationResult, SimulationMetri
 @pytest.fixture(scope="module")
 def by_class() -> Runs:
     return {road: {c: _run(_base(road), c) for c in CONFIGS} for road in "BCD"}
+
+
+def test_the_scaled_series_are_the_states_and_outputs() -> None:
+    assert len(SERIES) == 10 and {"zg_m", "vemd_m_s", "current_a", "capacitor_v"} <= set(SERIES)
 
 
 def _assert_scaled(small: SimulationResult, big: SimulationResult, factor: float) -> None:

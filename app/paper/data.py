@@ -9,11 +9,13 @@ never waits for it: :meth:`PaperData.get` returns None until it is ready (the ta
 "computing…") and :meth:`PaperData.subscribe` calls back when it is.
 
 Disk cache. The experiment tables (sweeps and runs, a few hundred kB) are stored as a ``.npz``
-file keyed by a SHA-256 hash of the code's inputs: the source of every module of ``model/``
-(physics, simulation, plan and claims), the plan itself, the numpy and numba versions and a
-format number. A server start with an unchanged model loads them (well under a second) and
-rebuilds the figures and claims from them; any change to ``model/`` changes the key, so a
-stale table is never shown (old files are left in place; they are small). The first start
+file keyed by a SHA-256 hash of the code's inputs: the source of ``model/paper.py``,
+``model/claims.py`` and every module of ``model/`` they import, transitively (physics,
+simulation, road synthesis, metrics, plan and claims), the plan itself, the numpy, numba and
+scipy versions and a format number. A server start with an unchanged model loads them (well
+under a second) and rebuilds the figures and claims from them; any change to one of those
+modules changes the key, so a stale table is never shown (old files are left in place; they
+are a few hundred kB). The first start
 after a change computes the full plan in the background (tens of seconds on 2 cores) and
 stores it. The folder is ``$EMD_LAB_CACHE`` if set (``off`` disables the cache), else
 ``$XDG_CACHE_HOME/emd-lab`` or ``~/.cache/emd-lab``. A cache that cannot be read or written
@@ -22,6 +24,7 @@ is logged and ignored.
 
 from __future__ import annotations
 
+import ast
 import hashlib
 import importlib.metadata
 import json
@@ -107,11 +110,33 @@ def cache_dir() -> Path | None:
     return Path(base) / "emd-lab"
 
 
+def _model_sources(roots: tuple[str, ...] = ("paper", "claims")) -> list[Path]:
+    """The files of ``model.<root>`` and of every model module they import, transitively."""
+    seen: set[str] = set()
+    todo = list(roots)
+    while todo:
+        name = todo.pop()
+        path = _MODEL_DIR / f"{name}.py"
+        if name in seen or not path.exists():
+            continue
+        seen.add(name)
+        for node in ast.walk(ast.parse(path.read_text())):
+            module = (node.module or "") if isinstance(node, ast.ImportFrom) else ""
+            if module == "model":
+                todo += [a.name for a in getattr(node, "names", ())]
+            elif module.startswith("model."):
+                todo.append(module.split(".")[1])
+            elif isinstance(node, ast.Import):
+                todo += [a.name.split(".")[1] for a in node.names if a.name.startswith("model.")]
+    return sorted(_MODEL_DIR / f"{n}.py" for n in seen)
+
+
 def cache_key(exp: ExperimentPlan) -> str:
-    """SHA-256 (hex) of the inputs of the experiment tables: model/ sources, plan, versions."""
+    """SHA-256 (hex) of the inputs of the experiment tables: the source of model.paper,
+    model.claims and every model module they import, the plan, the library versions."""
     h = hashlib.sha256(f"emd-lab paper cache {CACHE_FORMAT}\n".encode())
-    for path in sorted(_MODEL_DIR.rglob("*.py")):
-        h.update(path.relative_to(_MODEL_DIR).as_posix().encode() + b"\0")
+    for path in _model_sources():
+        h.update(path.name.encode() + b"\0")
         h.update(path.read_bytes() + b"\0")
     for f in fields(exp):
         value = getattr(exp, f.name)
@@ -181,9 +206,7 @@ def compute_paper_results(quick: bool = False, cache: bool = True) -> PaperResul
     sweeps = {"R": tables["sweep_R"], "Li": tables["sweep_Li"]}
     specs = paper_figures(sweeps, tables["runs"], tables["psds"], tables["voltage"])
     figures = {spec.key: _paper_figure(spec) for spec in specs}
-    claims = tuple(
-        evaluate_claims(sweeps["R"], sweeps["Li"], tables["runs"], exp.r_range_ohm, exp.li_range_h)
-    )
+    claims = tuple(evaluate_claims(sweeps["R"], sweeps["Li"], tables["runs"], exp))
     elapsed = time.perf_counter() - t0
     markdown = claims_markdown(
         claims,

@@ -160,7 +160,7 @@ def reproduce(out_dir: str, quick: bool = False, workers: int = 2) -> list[Claim
             to_plotly(spec).write_html(base + ".html", include_plotlyjs="directory")
             write_png(spec, base + ".png")
             bar.update(1)
-    claims = evaluate_claims(sweeps["R"], sweeps["Li"], runs, exp.r_range_ohm, exp.li_range_h)
+    claims = evaluate_claims(sweeps["R"], sweeps["Li"], runs, exp)
     conditions = conditions_text(exp, quick)
     with open(os.path.join(out_dir, "claims.md"), "w") as fh:
         fh.write(claims_markdown(claims, conditions))
