@@ -31,6 +31,8 @@ _PEAKS = (("max_psd_suspension_travel", "Max G_Zsu"), ("max_psd_tyre_deflection"
 _METRICS = (("ride_index_m_s2", "RI"), *_PEAKS)
 _UNIT = {"R_ohm": ("R", "Ω", 1.0), "Li_h": ("L_i", "mH", 1e3)}
 Array = NDArray[np.float64]
+Span = tuple[float, float]
+"""An x range (low, high) [Ω] or [H]."""
 
 
 def curves(table: Table, x_col: str) -> dict[float, dict[str, Array]]:
@@ -61,7 +63,7 @@ def _pct(x: float) -> str:
     return f"{x * 100:+.2f} %"
 
 
-def _inside(x: Array, lo_hi: tuple[float, float]) -> NDArray[np.bool_]:
+def _inside(x: Array, lo_hi: Span) -> NDArray[np.bool_]:
     lo, hi = lo_hi
     return (x >= lo * (1 - 1e-9)) & (x <= hi * (1 + 1e-9))
 
@@ -71,18 +73,18 @@ def _x_text(x: float, x_col: str) -> str:
     return f"{x * scale:.3g} {unit}"
 
 
-def _range_text(lo_hi: tuple[float, float], x_col: str) -> str:
+def _range_text(lo_hi: Span, x_col: str) -> str:
     name, unit, scale = _UNIT[x_col]
     return f"{name} = {lo_hi[0] * scale:g}–{lo_hi[1] * scale:g} {unit}"
 
 
-def _log_interp(level: float, f: tuple[float, float], x: tuple[float, float]) -> float:
+def _log_interp(level: float, f: Span, x: Span) -> float:
     """The x (log scale) where f, linear between the two points, reaches ``level``."""
     w = (level - f[0]) / (f[1] - f[0])
     return math.exp(math.log(x[0]) + w * (math.log(x[1]) - math.log(x[0])))
 
 
-def _falling_ranges(x: Array, y: Array) -> list[tuple[float, float]]:
+def _falling_ranges(x: Array, y: Array) -> list[Span]:
     """The x ranges where y falls along x; inner ends where the log-log slope crosses 0."""
     slope = np.diff(np.log(y)) / np.diff(np.log(x))
     mid = np.sqrt(x[1:] * x[:-1])
@@ -111,7 +113,7 @@ def _falling_ranges(x: Array, y: Array) -> list[tuple[float, float]]:
     return out
 
 
-def _ranges_text(ranges: list[tuple[float, float]], x: Array, x_col: str) -> str:
+def _ranges_text(ranges: list[Span], x: Array, x_col: str) -> str:
     words = []
     for lo, hi in ranges:
         if lo <= x[0] and hi >= x[-1]:
@@ -136,7 +138,7 @@ def _by_speed(texts: dict[float, str]) -> str:
 
 
 def _rises_with_x(
-    key: str, part: str, statement: str, sweep: Table, x_col: str, col: str, lo_hi: tuple
+    key: str, part: str, statement: str, sweep: Table, x_col: str, col: str, lo_hi: Span
 ) -> ClaimPart:
     """Part "``col`` grows with x": one case per speed (every step inside ``lo_hi`` rises)."""
     label = dict(_PEAKS)[col]
@@ -159,7 +161,7 @@ def _rises_with_x(
     return make_part(key, part, statement, cases, _by_speed(falls), evidence=_by_speed(texts))
 
 
-def _speed_cases(sweeps: list[tuple[Table, str, tuple]], col: str) -> tuple[list[Case], str]:
+def _speed_cases(sweeps: list[tuple[Table, str, Span]], col: str) -> tuple[list[Case], str]:
     """Cases "``col`` rises from one swept speed to the next" at every x inside the ranges,
     and where the wide sweeps break it."""
     cases, broken = [], []
@@ -198,7 +200,7 @@ def _speed_cases(sweeps: list[tuple[Table, str, tuple]], col: str) -> tuple[list
     return cases, breaks
 
 
-def _c1(sweep_r: Table, r_range: tuple[float, float]) -> Claim:
+def _c1(sweep_r: Table, r_range: Span) -> Claim:
     cases, texts, excess_wide, bands = [], {}, [], []
     for v, c in curves(sweep_r, "R_ohm").items():
         r, ri = c["R_ohm"], c["ride_index_m_s2"]
@@ -235,7 +237,7 @@ def _c1(sweep_r: Table, r_range: tuple[float, float]) -> Claim:
     )
 
 
-def _band(x: Array, f: Array, level: float) -> tuple[float, float]:
+def _band(x: Array, f: Array, level: float) -> Span:
     """The x range around the minimum of f where f ≤ level (ends interpolated in log x)."""
     k = int(np.argmin(f))
     i = k
@@ -249,7 +251,7 @@ def _band(x: Array, f: Array, level: float) -> tuple[float, float]:
     return lo, hi
 
 
-def _c2(sweep_r: Table, r_range: tuple[float, float]) -> Claim:
+def _c2(sweep_r: Table, r_range: Span) -> Claim:
     parts = []
     for (col, label), fig in zip(_PEAKS, ("Fig. 5", "Fig. 6"), strict=True):
         short = label.removeprefix("Max ")
@@ -271,7 +273,7 @@ def _c2(sweep_r: Table, r_range: tuple[float, float]) -> Claim:
     return Claim("C2", "Max G_Zsu and Max G_Zug grow with R and with v (Figs. 5, 6).", tuple(parts))
 
 
-def _c3(sweep_r: Table, sweep_li: Table, r_range: tuple, li_range: tuple) -> Claim:
+def _c3(sweep_r: Table, sweep_li: Table, r_range: Span, li_range: Span) -> Claim:
     cases, breaks = _speed_cases(
         [(sweep_r, "R_ohm", r_range), (sweep_li, "Li_h", li_range)], "ride_index_m_s2"
     )
@@ -292,7 +294,7 @@ def _cumulative_spread(y: Array) -> Array:
     return np.maximum.accumulate(y) / np.minimum.accumulate(y) - 1.0
 
 
-def _c4(sweep_li: Table, li_range: tuple[float, float]) -> Claim:
+def _c4(sweep_li: Table, li_range: Span) -> Claim:
     cs = curves(sweep_li, "Li_h")
     cases = []
     first: tuple[float, str] = (math.inf, "")
@@ -338,8 +340,8 @@ def _c4(sweep_li: Table, li_range: tuple[float, float]) -> Claim:
 def frequency_claims(
     sweep_r: Table,
     sweep_li: Table,
-    r_range_ohm: tuple[float, float] = R_RANGE_OHM,
-    li_range_h: tuple[float, float] = LI_RANGE_H,
+    r_range_ohm: Span = R_RANGE_OHM,
+    li_range_h: Span = LI_RANGE_H,
 ) -> list[Claim]:
     """C1–C4 from the sweeps of :func:`model.paper.frequency_sweeps` (or their CSV files).
 
