@@ -2,6 +2,7 @@
 
 ``figures.py`` turns experiment tables into neutral figure specs and renders them (plotly for
 HTML and the dashboard, matplotlib for PNG); ``report.py`` writes everything ``emd-lab
-reproduce`` produces and formats the claims table; ``data.py`` computes the results once per
-dashboard server, in the background, for the Paper tab.
+reproduce`` produces and formats the claims table (one row per part of a claim); ``data.py``
+gives the Paper tab the full plan's results once per dashboard server — loaded from a disk
+cache keyed by the model's code, or computed in the background and stored.
 """
