@@ -22,7 +22,8 @@ def _description() -> str:
         f"{kmh} km/h, {len(full.seeds)} seeds per speed, {full.duration_s:g} s records); judge "
         "every part of the paper's claims with 95 % intervals (MODEL.md §4 v2); write "
         f"figNN.html/.png/.csv, sweep_R.csv, sweep_Li.csv, runs.csv and claims.md. --quick: "
-        f"{len(quick.seeds)} seeds per speed, the same verdicts."
+        f"{len(quick.seeds)} seeds per speed and a {(quick.time_step_s or 0) * 1e3:g} ms step, "
+        "the same record length (its verdicts are tested to match the full run's)."
     )
 
 
@@ -35,7 +36,7 @@ def register(sub: Any) -> None:
         _description(),
     )
     p.add_argument("--out", default="reproduce-out", metavar="DIR", help="output folder")
-    p.add_argument("--quick", action="store_true", help="fewer road seeds, same records")
+    p.add_argument("--quick", action="store_true", help="fewer road seeds, coarser step")
     p.add_argument(
         "--jobs", type=_jobs, default=2, metavar="N", help="simulations at once (default 2)"
     )
