@@ -4,7 +4,7 @@ Simulations are sampled at the integration step (5 kHz by default), far above th
 interest (the road reaches ~120 Hz at 150 km/h, W_k stops at 100 Hz). Before any Welch
 estimate the histories are decimated by the largest integer factor that keeps ≥ 500 Hz, with
 ``scipy.signal.decimate`` (FIR anti-alias filter, zero phase): the spectra then cover 0–250 Hz
-at a tenth of the cost. ``model.sim_metrics.welch_psds`` does the same processing inline.
+at a tenth of the cost.
 """
 
 from __future__ import annotations

@@ -29,11 +29,10 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import signal
 
-from model.decimation import decimate_for_spectra
-from model.sim_metrics import settle_index
+from model.sim_metrics import spectra_series
 from model.simulation import SimulationResult
 
-__all__ = ["EstimatedResponse", "estimate_response", "default_segment_s"]
+__all__ = ["EstimatedResponse", "estimate_response", "estimate_from_series", "default_segment_s"]
 
 MAX_SEGMENT_S = 8.0
 MIN_SEGMENTS = 8
@@ -103,11 +102,16 @@ def estimate_response(
     """
     if segment_s is not None and not (np.isfinite(segment_s) and segment_s > 0):
         raise ValueError(f"segment = {segment_s!r} s is out of range: allowed > 0")
-    series, fs = decimate_for_spectra(
-        [result.zg_m, result.body_acc_m_s2, result.suspension_travel_m, result.tyre_deflection_m],
-        result.time_step_s,
-        settle_index(result, settle_s),
-    )
+    series, fs = spectra_series(result, settle_s)
+    return estimate_from_series(series[:4], fs, segment_s)
+
+
+def estimate_from_series(
+    series: NDArray[np.float64], fs_hz: float, segment_s: float | None = None
+) -> EstimatedResponse:
+    """Ĥ and γ² from decimated histories: rows z_g, z̈_s, z_s − z_u, z_u − z_g (the first four
+    of :data:`model.sim_metrics.SPECTRA_SERIES`), sampled at ``fs_hz`` [Hz]."""
+    fs = fs_hz
     series = np.diff(series, axis=-1)  # pre-whitening (module docstring)
     seg = default_segment_s(series.shape[-1] / fs) if segment_s is None else segment_s
     nperseg = max(min(series.shape[-1], round(seg * fs)), 2)

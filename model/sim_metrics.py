@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import signal
 
+from model.decimation import decimate_for_spectra
 from model.simulation import SimulationResult
 from model.weighting import wk_filter
 
@@ -18,6 +19,9 @@ __all__ = [
     "WelchPsds",
     "simulation_metrics",
     "welch_psds",
+    "welch_from_series",
+    "spectra_series",
+    "SPECTRA_SERIES",
     "settle_index",
 ]
 
@@ -135,36 +139,51 @@ def simulation_metrics(result: SimulationResult, settle_s: float = 1.0) -> Simul
     )
 
 
+SPECTRA_SERIES: tuple[str, ...] = (
+    "zg_m",
+    "body_acc_m_s2",
+    "suspension_travel_m",
+    "tyre_deflection_m",
+    "current_a",
+)
+"""The histories Welch PSDs and estimated responses are taken of, in this order."""
+
+
+def spectra_series(
+    result: SimulationResult, settle_s: float = 1.0
+) -> tuple[NDArray[np.float64], float]:
+    """The :data:`SPECTRA_SERIES` of ``result`` after ``settle_s``, decimated to ≥ 500 Hz.
+
+    Returns (array of shape (5, m), sample rate [Hz]); see
+    :func:`model.decimation.decimate_for_spectra`.
+    """
+    k = settle_index(result, settle_s)
+    histories = [getattr(result, name) for name in SPECTRA_SERIES]
+    return decimate_for_spectra(histories, result.time_step_s, k)
+
+
+def welch_from_series(
+    series: NDArray[np.float64], fs_hz: float, segment_s: float = 4.0
+) -> WelchPsds:
+    """Welch PSDs per Hz of decimated :data:`SPECTRA_SERIES` (see :func:`welch_psds`)."""
+    nperseg = min(series.shape[-1], int(segment_s * fs_hz))
+    f, pxx = signal.welch(series, fs=fs_hz, nperseg=nperseg, axis=-1)
+    return WelchPsds(
+        freq_hz=f,
+        road_input=pxx[0],
+        body_acc=pxx[1],
+        suspension_travel=pxx[2],
+        tyre_deflection=pxx[3],
+        current=pxx[4],
+    )
+
+
 def welch_psds(
     result: SimulationResult, settle_s: float = 1.0, segment_s: float = 4.0
 ) -> WelchPsds:
     """Welch PSDs (Hann window, 50 % overlap, ``segment_s`` [s] segments) after ``settle_s``.
 
-    The record is first decimated to ≥ 500 Hz with an anti-alias filter (scipy.signal.decimate)
-    so the PSDs cover 0–250 Hz at little cost. See scipy.signal.welch.
+    The record is first decimated to ≥ 500 Hz with an anti-alias filter
+    (:func:`spectra_series`) so the PSDs cover 0–250 Hz at little cost. See scipy.signal.welch.
     """
-    k = settle_index(result, settle_s)
-    fs = 1.0 / result.time_step_s
-    q = max(int(fs // 500.0), 1)
-    series = np.stack(
-        [
-            result.body_acc_m_s2[k:],
-            result.current_a[k:],
-            result.suspension_travel_m[k:],
-            result.tyre_deflection_m[k:],
-            result.zg_m[k:],
-        ]
-    )
-    if q > 1:
-        series = signal.decimate(series, q, ftype="fir", axis=-1, zero_phase=True)
-    fs_dec = fs / q
-    nperseg = min(series.shape[-1], int(segment_s * fs_dec))
-    f, pxx = signal.welch(series, fs=fs_dec, nperseg=nperseg, axis=-1)
-    return WelchPsds(
-        freq_hz=f,
-        body_acc=pxx[0],
-        current=pxx[1],
-        suspension_travel=pxx[2],
-        tyre_deflection=pxx[3],
-        road_input=pxx[4],
-    )
+    return welch_from_series(*spectra_series(result, settle_s), segment_s=segment_s)

@@ -1,56 +1,152 @@
-"""Dashboard figures and scene geometry without a browser: what the PSD plot and the spring
-meshes hold, checked against the model's numbers and against geometry."""
+"""Dashboard figures and scene geometry without a browser: what the Bode, PSD and readout
+hold, checked against the model's numbers (each curve from the model its legend names), and
+the spring meshes against geometry."""
 
 from __future__ import annotations
 
 import base64
+import re
 
 import numpy as np
 import pytest
 
-from app.dashboard.figures import psd_figure
+from app.dashboard.about import about_markdown
+from app.dashboard.bode import COHERENCE_MIN, bode_figure
 from app.dashboard.geometry import helix_points, helix_tube
 from app.dashboard.pipeline import compute_frequency, compute_time
+from app.dashboard.psd import psd_figure
+from app.dashboard.readout import metrics_markdown
+from model.facts import model_facts
+from model.params import SuspensionParams
+from model.road import road_spectrum
 from model.scenario import Scenario
+from model.spectral import frequency_panel
 
 
 def _decode(arr: dict) -> np.ndarray:
     return np.frombuffer(base64.b64decode(arr["bdata"]), dtype=arr["dtype"])
 
 
-@pytest.fixture(scope="module")
-def outputs():
-    scenario = Scenario(controller="hybrid", road="smooth-highway", seed=0)
+def _outputs(scenario: Scenario):
     return compute_frequency(scenario), compute_time(scenario)
 
 
-def test_psd_figure_holds_the_model_psds_on_two_panels(outputs) -> None:
-    freq, time = outputs
+@pytest.fixture(scope="module")
+def passive():
+    return _outputs(Scenario(controller="passive", road="C", seed=0))
+
+
+@pytest.fixture(scope="module")
+def hybrid():
+    return _outputs(Scenario(controller="hybrid", road="smooth-highway", seed=0))
+
+
+def _traces(spec: dict, prefix: str) -> list[dict]:
+    return [t for t in spec["data"] if str(t.get("name", "")).startswith(prefix)]
+
+
+def test_psd_welch_lies_over_the_analytic_psd_of_the_same_model(passive) -> None:
+    freq, time = passive
     spec = psd_figure(freq, time, gen=7).spec
-    layout, data = spec["layout"], spec["data"]
-    assert layout["meta"] == {"kind": "psd", "gen": 7}
-    analytic = {t["name"]: t for t in data if t["name"].startswith("analytic: ")}
-    panel = freq.panel
-    expected = {
-        "analytic: road input z_g": (panel.road_psd, "y2"),
-        "analytic: body acceleration": (panel.psd_body_acceleration, "y"),
-        "analytic: suspension travel": (panel.psd_suspension_travel, "y2"),
-        "analytic: tyre deflection": (panel.psd_tyre_deflection, "y2"),
-    }
-    assert set(analytic) == set(expected)
-    for name, (values, axis) in expected.items():
-        trace = analytic[name]
-        assert trace["yaxis"] == axis, name
-        np.testing.assert_allclose(_decode(trace["y"]), values, rtol=1e-6)  # float32 on the wire
-        lo, hi = layout["yaxis" if axis == "y" else "yaxis2"]["range"]
-        assert lo < np.log10(values.min()) and np.log10(values.max()) < hi, name
-    welch = [t for t in data if t["name"].startswith("Welch: ")]
-    assert len(welch) == 4
-    for t in welch:
-        assert t["line"]["dash"] == "dot"
-        partner = analytic["analytic: " + t["name"].removeprefix("Welch: ")]
-        assert t["line"]["color"] == partner["line"]["color"] and t["yaxis"] == partner["yaxis"]
-    assert "SAEMSS-A" in layout["title"]["text"]
+    assert spec["layout"]["meta"] == {"kind": "psd", "gen": 7}
+    modified = frequency_panel(SuspensionParams(), road_spectrum("C"), freq_hz=freq.paper.freq_hz,
+                               model="modified")  # fmt: skip
+    analytic = _traces(spec, "modified model")
+    expected = (modified.psd_body_acceleration, modified.psd_suspension_travel,
+                modified.psd_tyre_deflection)  # fmt: skip
+    assert len(analytic) == 3
+    for trace, values, axis in zip(analytic, expected, ("y", "y2", "y2"), strict=True):
+        assert trace["yaxis"] == axis
+        np.testing.assert_allclose(_decode(trace["y"]), values, rtol=1e-6)  # float32 on wire
+    welch = _traces(spec, "Welch of the PEMSS simulation")
+    assert len(welch) == 4 and all(t["line"]["dash"] == "dot" for t in welch)
+    paper = _traces(spec, "Section 2 PEMSS")
+    assert len(paper) == 3 and all(t["visible"] == "legendonly" for t in paper)
+    assert "not simulated" in paper[0]["name"]
+    # Where the road has content, the simulated body-acceleration PSD follows the analytic one
+    # of the modified model (the PEMSS is nearly linear), not Section 2's at 15–20 Hz.
+    fw, gw = (_decode(welch[1][k]).astype(float) for k in ("x", "y"))
+    band = (fw > 12.0) & (fw < 20.0)
+    model_at = np.exp(np.interp(np.log(fw), np.log(freq.paper.freq_hz),
+                                np.log(modified.psd_body_acceleration)))  # fmt: skip
+    paper_at = np.exp(np.interp(np.log(fw), np.log(freq.paper.freq_hz),
+                                np.log(freq.paper.psd_body_acceleration)))  # fmt: skip
+    err_model = np.median(np.abs(np.log(gw[band] / model_at[band])))
+    err_paper = np.median(np.abs(np.log(gw[band] / paper_at[band])))
+    assert err_model < 0.35 < err_paper, (err_model, err_paper)
+
+
+def test_psd_of_a_semi_active_strategy_shows_the_r_min_r_max_band(hybrid) -> None:
+    freq, time = hybrid
+    spec = psd_figure(freq, time).spec
+    band = _traces(spec, "modified model, E = 0: band R_min … R_max")
+    assert len(band) == 3 and all(t["fill"] == "toself" for t in band)
+    low, high = freq.bounds
+    y = _decode(band[0]["y"])
+    n = low.freq_hz.size
+    np.testing.assert_allclose(y[:n], low.psd_body_acceleration, rtol=1e-6)
+    np.testing.assert_allclose(y[n:], high.psd_body_acceleration[::-1], rtol=1e-6)
+    assert _traces(spec, "Welch of the SAEMSS-A simulation")
+
+
+def test_bode_holds_both_models_and_the_estimate(passive, hybrid) -> None:
+    freq, time = passive
+    spec = bode_figure(freq, time, gen=3).spec
+    assert spec["layout"]["meta"] == {"kind": "bode", "gen": 3}
+    groups = {t["legendgroup"] for t in spec["data"]}
+    assert {"paper", "modified", "estimate"} <= groups
+    assert len(spec["data"]) > 6, "more than the three Section 2 curves (magnitude + phase)"
+    modified = [t for t in spec["data"] if t["legendgroup"] == "modified" and t["yaxis"] == "y"]
+    h1 = freq.modified.response.h1
+    np.testing.assert_allclose(_decode(modified[0]["y"]), 20 * np.log10(np.abs(h1)), rtol=1e-5)
+    dots = [t for t in spec["data"] if t["legendgroup"] == "estimate" and t["yaxis"] == "y"]
+    est = time.run.estimate
+    f = _decode(dots[0]["x"]).astype(float)
+    k = np.searchsorted(est.freq_hz, f)
+    assert np.all(est.coherence1[k] > COHERENCE_MIN) and f.min() >= 0.1 and f.max() <= 100
+    legend = " ".join(str(t.get("name", "")) for t in spec["data"])
+    for trace in spec["data"]:  # every curve names its model (hover and legend)
+        assert re.match(
+            r"(Section 2 PEMSS|modified model|Ĥ of the PEMSS simulation)", trace["name"]
+        )
+    assert "Ĥ of the PEMSS simulation" in legend
+    semi = bode_figure(*hybrid).spec
+    assert any(t.get("fill") == "toself" for t in semi["data"] if t["legendgroup"] == "modified")
+
+
+def test_ka_moves_the_modified_bode_curves_only() -> None:
+    base = compute_frequency(Scenario(controller="passive"))
+    soft = compute_frequency(Scenario(controller="passive", params=SuspensionParams(ka=5e4)))
+    assert base.bode_key != soft.bode_key and base.psd_key != soft.psd_key
+    np.testing.assert_array_equal(base.paper.response.h1, soft.paper.response.h1)
+    assert not np.allclose(base.modified.response.h1, soft.modified.response.h1)
+
+
+def test_readout_names_each_models_ri_and_why_they_differ(passive) -> None:
+    freq, time = passive
+    facts = model_facts()
+    text = metrics_markdown(freq, time, facts)
+    assert f"**{freq.paper.ride_index_m_s2:.3g}**" in text  # Section 2, analytic
+    assert f"**{freq.modified.ride_index_m_s2:.3g}**" in text  # modified, E = 0
+    simulated = time.runs["passive"].metrics.ride_index_m_s2
+    assert f"{simulated / freq.modified.ride_index_m_s2 - 1:+.1%}" in text
+    assert f"{facts.back_emf_excess:+.1%}" in text and "back-EMF" in text
+    assert "metrics after 1 s" in text
+
+
+def test_about_states_what_the_model_computes() -> None:
+    f = model_facts()
+    text = about_markdown(f)
+    assert f"R = {f.r_best_ohm:.2g} Ω" in text
+    assert f"{f.li_matters_above_h * 1e3:.3g} mH" in text
+    assert f"{f.ka_paper_ri_m_s2:.3g} → {f.ka_soft_ri_m_s2:.3g} m/s²" in text
+    # directions come from the numbers: the issue's measured case (softer k_a raises both)
+    assert f.ka_soft_ri_m_s2 > f.ka_paper_ri_m_s2 and "raises the simulated PEMSS RI" in text
+    assert f.ka_soft_energy_j > f.ka_paper_energy_j and "raises the harvest" in text
+    assert "Φ|ż_sE| ≥ E **and** i·sgn(ż_sE) ≥ 0" in text and "E\\nnever decreases" not in text
+    assert "blocks reverse current" not in text and "tens of mH" not in text
+    assert re.search(r"SAEMSS-A only", text) and re.search(r"SAEMSS-B only", text)
+    assert "being computed" in about_markdown(None)
 
 
 @pytest.mark.parametrize("direction", [1.0, -1.0])
@@ -66,15 +162,14 @@ def test_spring_tube_is_round_at_rest_and_closed_around_its_centre_line(directio
     assert np.sign(centre[-1, 2]) == direction and abs(centre[-1, 2]) == 1.0
 
 
-def test_welch_road_input_follows_the_analytic_road_psd(outputs) -> None:
+def test_welch_road_input_follows_the_analytic_road_psd(hybrid) -> None:
     """The simulated road input's Welch PSD (per rad/s, as plotted) agrees with Eq. 11."""
-    freq, time = outputs
+    freq, time = hybrid
     spec = psd_figure(freq, time).spec
-    by_name = {t["name"]: t for t in spec["data"]}
-    fw = _decode(by_name["Welch: road input z_g"]["x"]).astype(float)
-    gw = _decode(by_name["Welch: road input z_g"]["y"]).astype(float)
-    fa = freq.panel.freq_hz
-    ga = np.interp(np.log(fw), np.log(fa), np.log(freq.panel.road_psd))
+    road = next(t for t in _traces(spec, "Welch of") if t["yaxis"] == "y2")
+    fw, gw = (_decode(road[k]).astype(float) for k in ("x", "y"))
+    fa = freq.paper.freq_hz
+    ga = np.interp(np.log(fw), np.log(fa), np.log(freq.paper.road_psd))
     band = (fw > 0.5) & (fw < 20.0)
     ratio = np.median(gw[band] / np.exp(ga[band]))
     assert 0.7 < ratio < 1.4, f"Welch / Eq. 11 = {ratio:.3f}"

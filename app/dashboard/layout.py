@@ -13,8 +13,12 @@ import viser
 from viser import Icon
 
 from app.dashboard.about import about_markdown
-from app.dashboard.figures import empty_figure
+from app.dashboard.bode import BODE_LAYOUT
 from app.dashboard.paper_tab import FIGURE_BUTTONS, PAPER_COMPUTING, paper_placeholder
+from app.dashboard.plot_style import placeholder
+from app.dashboard.psd import PSD_LAYOUT
+from app.dashboard.voltage import VOLTAGE_LAYOUT
+from model.facts import ModelFacts
 
 __all__ = ["DashboardViews", "configure_page", "build_views"]
 
@@ -32,6 +36,7 @@ class DashboardViews:
     paper_note: viser.GuiMarkdownHandle
     paper_plot: viser.GuiPlotlyHandle
     paper_claims: viser.GuiMarkdownHandle
+    about: viser.GuiMarkdownHandle
     panels: tuple[viser.PanelHandle, ...]
 
 
@@ -43,13 +48,15 @@ def configure_page(gui: viser.GuiApi) -> None:
     main.set_width(340)
 
 
-def build_views(gui: viser.GuiApi) -> DashboardViews:
+def build_views(gui: viser.GuiApi, facts: ModelFacts | None) -> DashboardViews:
     """Add the right-hand panels and their plots to one client's GUI.
 
     Parameters
     ----------
     gui : viser.GuiApi
         ``client.gui`` of a newly connected tab.
+    facts : ModelFacts or None
+        The model's numbers the About tab quotes (None while the server computes them).
     """
     # Place the panels before filling them: a placement after the plots re-mounts them.
     freq_panel = gui.add_panel()
@@ -58,10 +65,10 @@ def build_views(gui: viser.GuiApi) -> DashboardViews:
     time_panel = gui.add_panel()
     time_panel.dock_below(freq_panel)
     with freq_panel.add_tab("Frequency domain", icon=Icon.WAVE_SINE):
-        bode = gui.add_plotly(empty_figure("bode"), aspect=0.78)
-        psd = gui.add_plotly(empty_figure("psd"), aspect=0.85)
+        bode = gui.add_plotly(placeholder(BODE_LAYOUT), aspect=0.82)
+        psd = gui.add_plotly(placeholder(PSD_LAYOUT), aspect=0.9)
     with time_panel.add_tab("Time domain", icon=Icon.BOLT):
-        voltage = gui.add_plotly(empty_figure("voltage"), aspect=0.5)
+        voltage = gui.add_plotly(placeholder(VOLTAGE_LAYOUT), aspect=0.5)
         metrics = gui.add_markdown("*computing…*")
     with time_panel.add_tab("Paper", icon=Icon.FILE_TEXT):
         paper_status = gui.add_markdown(PAPER_COMPUTING)
@@ -76,7 +83,7 @@ def build_views(gui: viser.GuiApi) -> DashboardViews:
         )
         paper_claims = gui.add_markdown("")
     with time_panel.add_tab("About the model", icon=Icon.INFO_CIRCLE):
-        gui.add_markdown(about_markdown())
+        about = gui.add_markdown(about_markdown(facts))
     return DashboardViews(
         bode=bode,
         psd=psd,
@@ -87,5 +94,6 @@ def build_views(gui: viser.GuiApi) -> DashboardViews:
         paper_note=paper_note,
         paper_plot=paper_plot,
         paper_claims=paper_claims,
+        about=about,
         panels=(freq_panel, time_panel),
     )

@@ -22,11 +22,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from model.controllers import CONTROLLER_NAMES, IGNORED_PARAMS
+from model.estimate import EstimatedResponse, estimate_from_series
+from model.freq_models import ModelName
 from model.params import SuspensionParams
 from model.road import road_spectrum
 from model.road_profile import RoadProfile
 from model.scenario import DEFAULT_DURATION_S, PROFILE_ROAD, Scenario, ScenarioError
-from model.sim_metrics import SimulationMetrics, WelchPsds, welch_psds
+from model.sim_metrics import SimulationMetrics, WelchPsds, spectra_series, welch_from_series
 from model.simulation import SimulationResult
 from model.spectral import FrequencyPanel, frequency_panel
 
@@ -53,8 +55,9 @@ ANIMATION_RATE_HZ = 200.0
 MIN_PROFILE_S = 1.0
 """Shortest usable record after the settling time: an uploaded road must cover it [s]."""
 
-# Parameters the passive frequency-domain model (H1–H3, MODEL.md §2) does not use.
+# Parameters the frequency-domain models (MODEL.md §2, §2b) do not use.
 _NOT_PASSIVE_FREQ = frozenset({"ka", "c_cap", "R_min", "R_max", "R_c", "alpha", "speed"})
+_NOT_MODIFIED_FREQ = frozenset({"c_cap", "R_min", "R_max", "R_c", "alpha", "speed"})
 
 
 def dashboard_scenario(
@@ -102,40 +105,82 @@ def _run_key(scenario: Scenario, controller: str) -> Hashable:
 
 @dataclass(frozen=True)
 class FrequencyOutputs:
-    """Frequency-domain results of the passive model (paper Section 2).
+    """Frequency-domain results of one scenario: the paper's model and the modified one.
 
     Attributes
     ----------
-    panel : FrequencyPanel
-        H1–H3 on 0.1–100 Hz and, for a named road, the PSDs of Eq. 10 and RI.
+    paper : FrequencyPanel
+        The paper's Section 2 PEMSS at R (EMD mass on the wheel, no k_a): H1–H3 on
+        0.1–100 Hz and, for a road with a PSD, the PSDs of Eq. 10 and RI.
+    modified : FrequencyPanel
+        The modified model of Section 3 (MODEL.md §2b: k_a in series, m_EMD between, E = 0)
+        at R: the analytic counterpart of the simulated PEMSS.
+    bounds : tuple of FrequencyPanel
+        The modified model at R_min and R_max when the animated strategy is semi-active (its
+        R moves between them), else empty.
     has_road_psd : bool
-        False for an uploaded road: it has no analytic PSD; the PSD fields of ``panel`` then
-        belong to the smooth highway and must not be shown.
+        False for a road without a PSD (an uploaded profile, an event road): the PSD fields
+        of the panels then belong to the smooth highway and must not be shown.
+    r_ohm : float
+        R of ``paper`` and ``modified`` [Ω].
+    bounds_ohm : tuple of float
+        R_min and R_max of ``bounds`` [Ω] (empty with it).
     bode_key, psd_key : Hashable
-        Content keys of H1–H3 and of the analytic PSDs.
+        Content keys of the H1–H3 curves and of the analytic PSDs.
     """
 
-    panel: FrequencyPanel
+    paper: FrequencyPanel
+    modified: FrequencyPanel
+    bounds: tuple[FrequencyPanel, ...]
     has_road_psd: bool
+    r_ohm: float
+    bounds_ohm: tuple[float, ...]
     bode_key: Hashable
     psd_key: Hashable
 
+    @property
+    def animated(self) -> tuple[FrequencyPanel, ...]:
+        """The modified model at the animated strategy's R: (R,) or (R_min, R_max)."""
+        return self.bounds or (self.modified,)
+
+
+def _params_key(params: SuspensionParams, unused: frozenset[str]) -> tuple[tuple[str, float], ...]:
+    return tuple((k, v) for k, v in params.as_dict().items() if k not in unused)
+
 
 def compute_frequency(scenario: Scenario) -> FrequencyOutputs:
-    """H1–H3, the analytic PSDs and RI of the passive model (~3 ms).
+    """H1–H3, the analytic PSDs and RI of both linear models (~5 ms).
 
     Raises
     ------
     ValueError
-        If the model overflows for these parameters.
+        If a model overflows for these parameters.
     """
-    has_psd = scenario.road != PROFILE_ROAD
+    has_psd = scenario.road_kind == "synthesised"
     spectrum = road_spectrum(scenario.road if has_psd else "smooth-highway")
-    panel = frequency_panel(scenario.params, spectrum, freq_hz=DISPLAY_FREQ_HZ)
-    params = scenario.params.as_dict()
-    bode_key = tuple((k, v) for k, v in params.items() if k not in _NOT_PASSIVE_FREQ)
-    psd_key = (bode_key, scenario.road, scenario.params.speed) if has_psd else ("no PSD",)
-    return FrequencyOutputs(panel, has_psd, bode_key, psd_key)
+    p = scenario.params
+
+    def panel(params: SuspensionParams, model: ModelName) -> FrequencyPanel:
+        return frequency_panel(params, spectrum, freq_hz=DISPLAY_FREQ_HZ, model=model)
+
+    bounds_ohm = (p.R_min, p.R_max) if scenario.controller != "passive" else ()
+    bounds = tuple(panel(p.replace(R=r), "modified") for r in bounds_ohm)
+    bode_key = (
+        _params_key(p, _NOT_PASSIVE_FREQ),
+        _params_key(p, _NOT_MODIFIED_FREQ),
+        bounds_ohm,
+    )
+    psd_key = (bode_key, scenario.road, p.speed) if has_psd else ("no PSD", bode_key)
+    return FrequencyOutputs(
+        paper=panel(p, "paper"),
+        modified=panel(p, "modified"),
+        bounds=bounds,
+        has_road_psd=has_psd,
+        r_ohm=p.R,
+        bounds_ohm=bounds_ohm,
+        bode_key=bode_key,
+        psd_key=psd_key,
+    )
 
 
 @dataclass(frozen=True)
@@ -149,6 +194,8 @@ class ControllerRun:
         Of the full-rate record.
     welch : WelchPsds
         Welch PSDs per Hz after the settling time.
+    estimate : EstimatedResponse
+        H1–H3 estimated from the run, and their coherences (MODEL.md §2b).
     series : SimulationResult
         The record at :data:`ANIMATION_RATE_HZ`: every n-th integration step and the final one
         (its ``time_step_s`` is the reduced step; the last interval may be shorter).
@@ -159,6 +206,7 @@ class ControllerRun:
     controller: str
     metrics: SimulationMetrics
     welch: WelchPsds
+    estimate: EstimatedResponse
     series: SimulationResult
     power_w: NDArray[np.float64]
 
@@ -179,10 +227,12 @@ def _reduce(result: SimulationResult, scenario: Scenario) -> ControllerRun:
     power = np.empty_like(w)
     power[1:] = np.diff(w) / np.maximum(np.diff(t), 1e-12)
     power[0] = power[1] if power.size > 1 else 0.0
+    spectra, fs = spectra_series(result, settle_s=scenario.settle)  # decimated once for both
     return ControllerRun(
         controller=result.controller,
         metrics=scenario.metrics(result),
-        welch=welch_psds(result, settle_s=scenario.settle),
+        welch=welch_from_series(spectra, fs),
+        estimate=estimate_from_series(spectra[:4], fs),
         series=series,
         power_w=power,
     )
@@ -200,8 +250,10 @@ class TimeOutputs:
         The strategy shown in the animation and the Welch PSDs.
     duration_s, speed_m_s : float
     road_label : str
+    run_keys : dict
+        Strategy → content key of its run (its inputs).
     key : Hashable
-        Content key: the selected strategy and every run's inputs.
+        Content key of the whole: the selected strategy and every run's key.
     road_key : Hashable
         Content key of the road input (profile and speed).
     """
@@ -211,6 +263,7 @@ class TimeOutputs:
     duration_s: float
     speed_m_s: float
     road_label: str
+    run_keys: dict[str, Hashable]
     key: Hashable
     road_key: Hashable
 
@@ -296,6 +349,7 @@ def compute_time(
         duration_s=scenario.duration_s,
         speed_m_s=scenario.params.speed,
         road_label=scenario.road_profile().name,
+        run_keys=keys,
         key=(scenario.controller, *(keys[n] for n in CONTROLLER_NAMES)),
         road_key=_road_key(scenario),
     )

@@ -23,6 +23,7 @@ import viser
 
 from app.dashboard.session import ClientSession
 from app.paper.data import PaperData
+from model.facts import ModelFacts, model_facts
 from model.simulation import warm_up
 
 __all__ = [
@@ -128,10 +129,12 @@ class DashboardServer:
         self._lock = threading.Lock()
         self._gone: set[int] = set()
         self.warm = threading.Event()
+        self.facts_ready = threading.Event()
         if warm_up:
             threading.Thread(target=self._warm_up, name="warm-up", daemon=True).start()
         else:
             self.warm.set()
+            self.facts_ready.set()
         self.paper: PaperData | None = PaperData(quick=True, after=self.warm) if paper else None
         if self.paper is not None:
             self.paper.start()
@@ -155,6 +158,17 @@ class DashboardServer:
         finally:
             self.warm.set()
         log.info("simulation kernel ready in %.1f s", time.perf_counter() - t0)
+        try:
+            model_facts()
+        except Exception:  # a bug: the text then says the numbers are missing
+            log.exception("computing the model's facts for the About tab failed")
+        else:
+            self.facts_ready.set()
+            log.info("model facts ready")
+
+    def facts(self) -> ModelFacts | None:
+        """The model's numbers the dashboard's text quotes, or None until computed."""
+        return model_facts() if self.facts_ready.is_set() else None
 
     @property
     def url(self) -> str:
@@ -165,7 +179,7 @@ class DashboardServer:
         return f"http://{shown}:{self.port}"
 
     def _on_connect(self, client: viser.ClientHandle) -> None:
-        session = ClientSession(client, paper=self.paper)
+        session = ClientSession(client, paper=self.paper, facts=self.facts)
         with self._lock:
             gone = client.client_id in self._gone
             self._gone.discard(client.client_id)

@@ -27,7 +27,9 @@ from typing import Any
 import viser
 from viser import Icon
 
+from app.dashboard.about import about_markdown
 from app.dashboard.animator import Animator
+from app.dashboard.bode import bode_figure
 from app.dashboard.controls import (
     RATE_OPTIONS,
     ROAD_OPTIONS,
@@ -39,7 +41,6 @@ from app.dashboard.controls import (
     set_parameters,
     set_value,
 )
-from app.dashboard.figures import bode_figure, metrics_markdown, psd_figure, voltage_figure
 from app.dashboard.files import (
     SCENARIO_FILE_NAME,
     describe_profile,
@@ -58,9 +59,13 @@ from app.dashboard.pipeline import (
     compute_frequency,
     compute_time,
 )
+from app.dashboard.psd import psd_figure
+from app.dashboard.readout import metrics_markdown
 from app.dashboard.scene import QuarterCarScene
+from app.dashboard.voltage import voltage_figure
 from app.dashboard.worker import RecomputeWorker
 from app.paper.data import PaperData
+from model.facts import ModelFacts
 from model.params import SuspensionParams
 from model.road_profile import RoadProfile, RoadProfileError
 from model.scenario import PROFILE_ROAD, Scenario, ScenarioError
@@ -98,6 +103,9 @@ class ClientSession:
         The tab; its ``client.gui`` and ``client.scene`` are private to it.
     paper : PaperData, optional
         The server's shared paper data (the "Paper" tab); without it the tab says so.
+    facts : callable, optional
+        Returns the model's numbers the text quotes (:func:`model.facts.model_facts`), or None
+        while the server still computes them.
     """
 
     FREQUENCY_FIRST_S = 0.08
@@ -105,7 +113,12 @@ class ClientSession:
     [s]: arriving together, the browser would draw all of them in one task and paint the
     frequency-domain plots only at its end (~30–60 ms later with software rendering)."""
 
-    def __init__(self, client: viser.ClientHandle, paper: PaperData | None = None) -> None:
+    def __init__(
+        self,
+        client: viser.ClientHandle,
+        paper: PaperData | None = None,
+        facts: Callable[[], ModelFacts | None] = lambda: None,
+    ) -> None:
         self.client = client
         self.client_id = client.client_id
         self._view_lock = threading.RLock()
@@ -120,11 +133,12 @@ class ClientSession:
         self._applying = threading.local()  # set while this thread sets many controls at once
         self.last_error: str | None = None
         self.timings_ms: dict[str, float] = {}
+        self._facts = facts
         client.camera.position = (1.05, -2.2, 1.1)
         client.camera.look_at = (0.0, 0.0, 0.6)
         configure_page(client.gui)
         self.controls = build_controls(client.gui)
-        self.views = build_views(client.gui)
+        self.views = build_views(client.gui, facts())
         self.scene = QuarterCarScene(client.scene)
         self.worker: RecomputeWorker[Request] = RecomputeWorker(
             self._recompute, name=f"recompute-{self.client_id}"
@@ -348,28 +362,32 @@ class ClientSession:
     def _show_results(self, gen: int, time_domain: bool) -> None:
         """Send every view whose content key changed: the one place the plots are sent.
 
-        ``time_domain``: a new time-domain result landed (else only the frequency domain).
-        Call with the view lock held.
+        ``time_domain``: a new time-domain result landed (else only the frequency domain); its
+        E(t) goes first, the plot the browser should draw first. Call with the view lock held.
         """
         freq, result = self._freq, self._time
         v = self.views
-        if freq is not None and self._shown.changed("bode", freq.bode_key):
-            v.bode.figure = bode_figure(freq, gen)
-        psd_key = (freq.psd_key if freq else None, result.key if result else None)
-        if self._shown.changed("psd", psd_key):
-            v.psd.figure = psd_figure(freq, result, gen)
-        if not time_domain or result is None:
-            return
-        if self._shown.changed("run", result.key):
+        if time_domain and result is not None and self._shown.changed("run", result.key):
             self._time_gen = gen
             exaggeration = float(self.controls.exaggeration.value)
             self.scene.set_run(result.run, result.speed_m_s, exaggeration, result.road_key)
             if abs(self.controls.time.max - result.duration_s) > 1e-9:
                 self.controls.time.max = result.duration_s
             self._show_voltage(min(self.animator.time_s, result.duration_s))
-        markdown = metrics_markdown(freq, result)
+        psd_key = (freq.psd_key if freq else None, result.key if result else None)
+        if self._shown.changed("psd", psd_key):
+            v.psd.figure = psd_figure(freq, result, gen)
+        estimate_key = result.run_keys[result.selected] if result is not None else None
+        if freq is not None and self._shown.changed("bode", (freq.bode_key, estimate_key)):
+            v.bode.figure = bode_figure(freq, result, gen)
+        if not time_domain or result is None:
+            return
+        facts = self._facts()
+        markdown = metrics_markdown(freq, result, facts)
         if self._shown.changed("metrics", markdown):
             v.metrics.content = markdown
+        if facts is not None and self._shown.changed("about", True):
+            v.about.content = about_markdown(facts)
 
     def _show_voltage(self, cursor_s: float) -> None:
         """Send E(t) with its cursor at ``cursor_s`` [s] if either changed (view lock held)."""

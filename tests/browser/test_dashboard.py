@@ -61,16 +61,22 @@ def test_page_loads_with_every_control(shared_tab: DashboardPage) -> None:
         assert shared_tab.slider_box(label).input_value() == value, label
 
 
-# What each slider may change: Bode (passive model), analytic PSD lines, and E(t) of
+# What each slider may change with SAEMSS-A animated: the Bode plot (Section 2 PEMSS at R, the
+# modified model between R_min and R_max, Ĥ of the SAEMSS-A run), the analytic PSD curves of
+# the simulated system (the modified model's R_min … R_max band, Eq. 11 road), and E(t) of
 # PEMSS / SAEMSS-A / SAEMSS-B (in this order in the voltage plot).
 EFFECTS = {
-    "R [Ω]": dict(bode=True, psd=True, e=(True, False, False)),
+    "R [Ω]": dict(bode=True, psd=False, e=(True, False, False)),
     "L_i [mH]": dict(bode=True, psd=True, e=(True, True, True)),
-    "k_a [kN/m]": dict(bode=False, psd=False, e=(True, True, True)),
-    "α [–]": dict(bode=False, psd=False, e=(False, True, False)),
+    "k_a [kN/m]": dict(bode=True, psd=True, e=(True, True, True)),
+    "α [–]": dict(bode=True, psd=False, e=(False, True, False)),
     "R_c [Ω]": dict(bode=False, psd=False, e=(False, False, True)),
-    "speed [km/h]": dict(bode=False, psd=True, e=(True, True, True)),
+    "speed [km/h]": dict(bode=True, psd=True, e=(True, True, True)),
 }
+
+
+def _analytic_psd(snapshot: dict) -> list[str]:
+    return trace_hashes(snapshot, "psd", "modified model") + trace_hashes(snapshot, "psd", "Eq. 11")
 
 
 def test_each_slider_changes_what_it_should_and_only_that(shared_tab: DashboardPage) -> None:
@@ -84,13 +90,21 @@ def test_each_slider_changes_what_it_should_and_only_that(shared_tab: DashboardP
         assert shared_tab.slider_box(label).input_value() != value_before, label
         changed_bode = trace_hashes(before, "bode") != trace_hashes(after, "bode")
         assert changed_bode == effect["bode"], f"{label}: Bode changed = {changed_bode}"
-        lines_b = trace_hashes(before, "psd", "analytic")
-        lines_a = trace_hashes(after, "psd", "analytic")
-        assert len(lines_b) == 4, "four analytic PSD curves expected"
+        lines_b, lines_a = _analytic_psd(before), _analytic_psd(after)
+        assert len(lines_b) == 4, "three analytic PSD curves of the simulated system + road"
         assert (lines_b != lines_a) == effect["psd"], f"{label}: analytic PSD changed"
         e_b, e_a = trace_hashes(before, "voltage"), trace_hashes(after, "voltage")
         changed_e = tuple(x != y for x, y in zip(e_b, e_a, strict=True))
         assert changed_e == effect["e"], f"{label}: E(t) of PEMSS/A/B changed = {changed_e}"
+
+
+def test_bode_holds_more_than_the_section_2_curves(shared_tab: DashboardPage) -> None:
+    fp = shared_tab.snapshot()["bode"]
+    names = [str(t["name"]) for t in fp["traces"]]
+    paper = [n for n in names if n.startswith("Section 2 PEMSS")]
+    assert len(paper) == 6, names  # H1–H3, magnitude and phase
+    assert any(n.startswith("modified model") for n in names), names
+    assert any(n.startswith("Ĥ of the SAEMSS-A simulation") for n in names), names
 
 
 def test_a_burst_of_events_ends_on_the_newest_state(shared_tab: DashboardPage) -> None:

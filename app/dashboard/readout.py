@@ -1,0 +1,111 @@
+"""The metrics readout (markdown): the RI of each model, why they differ, the time-domain table
+of the three strategies and, with a pinned reference, the signed differences to it."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from app.dashboard.pipeline import FrequencyOutputs, TimeOutputs
+from model.controllers import CONTROLLER_NAMES, CONTROLLER_SHORT_LABELS
+from model.facts import BACK_EMF_SEEDS, ModelFacts
+from model.sim_metrics import SimulationMetrics
+from model.weighting import comfort_band
+
+__all__ = ["metrics_markdown"]
+
+_ROWS: tuple[tuple[str, Callable[[SimulationMetrics], float]], ...] = (
+    ("RI [m/s²]", lambda m: m.ride_index_m_s2),
+    ("MST [mm]", lambda m: m.max_suspension_travel_m * 1e3),
+    ("MTD [mm]", lambda m: m.max_tyre_deflection_m * 1e3),
+    ("final E [V]", lambda m: m.capacitor_voltage_final_v),
+    ("harvested ½cE² [J]", lambda m: m.energy_capacitor_j),
+    ("dissipated ∫Ri² [J]", lambda m: m.energy_resistor_j),
+    ("friction ∫c_e v² [J]", lambda m: m.energy_friction_j),
+    ("mech. in ∫Φ i v [J]", lambda m: m.energy_mechanical_in_j),
+)
+_DELTA_ROWS = 5  # RI, MST, MTD, E, harvested energy
+
+
+def _fmt(value: float, digits: int = 3) -> str:
+    return f"{value:.{digits}g}"
+
+
+def _table(header: list[str], rows: list[list[str]]) -> list[str]:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    return lines + ["| " + " | ".join(row) + " |" for row in rows]
+
+
+def _models(
+    freq: FrequencyOutputs, time: TimeOutputs | None, facts: ModelFacts | None
+) -> list[str]:
+    if not freq.has_road_psd:
+        return ["**RI:** this road has no Eq. 11 PSD, so no analytic RI; simulated values below."]
+    paper, modified = freq.paper.ride_index_m_s2, freq.modified.ride_index_m_s2
+    lines = [
+        f"**RI [m/s²]:** Section 2 PEMSS (paper's model, analytic) **{_fmt(paper)}** · "
+        f"modified model PEMSS, E = 0 (analytic) **{_fmt(modified)}** — {comfort_band(modified)}"
+        " · simulated: in the table.",
+        "",
+    ]
+    why = (
+        "*Why they differ:* Section 2 puts the EMD mass on the wheel and has no k_a; the "
+        "simulation integrates the modified model, where the current is (Φ v − E)/R while the "
+        "circuit regenerates: the capacitor's back-EMF lowers the current and the damping."
+    )
+    if time is not None:
+        simulated = time.runs["passive"].metrics.ride_index_m_s2
+        why += (
+            f" Here the simulated PEMSS RI is {simulated / modified - 1:+.1%} off the E = 0 value"
+        )
+        why += (
+            ""
+            if facts is None
+            else (
+                f" (on ISO C at 72 km/h over 60 s: {facts.back_emf_excess:+.1%}, mean of "
+                f"{len(BACK_EMF_SEEDS)} seeds)"
+            )
+        )
+        why += "."
+    return [*lines, why]
+
+
+def _deltas(time: TimeOutputs, pinned: TimeOutputs) -> list[str]:
+    now, ref = time.run.metrics, pinned.run.metrics
+    rows = []
+    for label, value in _ROWS[:_DELTA_ROWS]:
+        a, b = value(now), value(ref)
+        rel = f"{(a - b) / b:+.1%}" if b != 0 else "–"
+        rows.append([label.replace("[", "Δ ["), f"{a - b:+.3g}", rel, _fmt(b), _fmt(a)])
+    header = ["", "current − pinned", "%", "pinned", "current"]
+    title = (
+        f"**vs the pinned design** ({CONTROLLER_SHORT_LABELS[pinned.selected]} pinned, "
+        f"{CONTROLLER_SHORT_LABELS[time.selected]} now; the animated strategy of each):"
+    )
+    return ["", title, "", *_table(header, rows)]
+
+
+def metrics_markdown(
+    freq: FrequencyOutputs | None,
+    time: TimeOutputs | None,
+    facts: ModelFacts | None = None,
+    pinned: TimeOutputs | None = None,
+) -> str:
+    """The readout: each model's RI, the time-domain metrics, differences to a pinned design."""
+    lines = _models(freq, time, facts) if freq is not None else []
+    if time is None:
+        return "\n".join([*lines, "", "*time-domain results: computing…*"])
+    header = ["", *(CONTROLLER_SHORT_LABELS[n] + (" ▶" if n == time.selected else "")
+                    for n in CONTROLLER_NAMES)]  # fmt: skip
+    metrics = [time.runs[n].metrics for n in CONTROLLER_NAMES]
+    rows = [[label, *(_fmt(value(m)) for m in metrics)] for label, value in _ROWS]
+    rows.insert(1, ["comfort (ISO 2631-1)", *(comfort_band(m.ride_index_m_s2) for m in metrics)])
+    lines += [
+        "",
+        f"**Time domain, simulated** ({time.duration_s:g} s at {time.speed_m_s * 3.6:.4g} km/h "
+        f"on {time.road_label}; metrics after {time.run.metrics.settle_s:g} s):",
+        "",
+        *_table(header, rows),
+    ]
+    if pinned is not None:
+        lines += _deltas(time, pinned)
+    return "\n".join(lines)
