@@ -133,8 +133,13 @@ class Scenario:
         default_settle = SYNTHESISED_SETTLE_S if self.road_kind == "synthesised" else 0.0
         settle = default_settle if self.settle_s is None else _number(self.settle_s)
         if settle is None or not 0.0 <= settle <= duration - MIN_METRIC_WINDOW_S:
+            shown = (
+                f"{settle:g} s (the default on this road)"
+                if self.settle_s is None
+                else (f"{self.settle_s!r}")
+            )
             raise ScenarioError(
-                f"settle_s = {self.settle_s!r} is out of range: allowed 0 … duration_s − "
+                f"settle_s = {shown} is out of range: allowed 0 … duration_s − "
                 f"{MIN_METRIC_WINDOW_S:g} s = {max(duration - MIN_METRIC_WINDOW_S, 0.0):g} s"
             )
         object.__setattr__(self, "settle_s", settle)

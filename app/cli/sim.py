@@ -10,6 +10,7 @@ from typing import Any
 from app.cli import common
 from app.cli.common import UsageError
 from model.controllers import CONTROLLER_LABELS, CONTROLLER_NAMES
+from model.convergence import CAUTION_LIMIT, verify, worst
 from model.event_roads import EVENT_KINDS
 from model.road import ROAD_NAMES
 from model.road_profile import RoadProfileError, load_profile_csv
@@ -67,6 +68,12 @@ def register(sub: Any) -> None:
         f"{SYNTHESISED_SETTLE_S:g} on a synthesised road, 0 on a CSV road)",
     )  # fmt: skip
     p.add_argument(
+        "--verify",
+        action="store_true",
+        help="rerun at half the time step and report each metric's relative change "
+        f'(JSON: "convergence"); above {CAUTION_LIMIT:.0%} the run has no converged answer',
+    )
+    p.add_argument(
         "--out",
         metavar="PATH.csv",
         help="write the time series as CSV: " + ", ".join(OUT_COLUMNS),
@@ -118,6 +125,7 @@ def run_sim(args: argparse.Namespace) -> int:
     try:
         result = scenario.simulate()
         metrics = scenario.metrics(result)
+        convergence = verify(scenario, result) if args.verify else None
     except (ValueError, FloatingPointError) as exc:
         raise UsageError(str(exc)) from None
     if args.out:
@@ -126,14 +134,21 @@ def run_sim(args: argparse.Namespace) -> int:
         except OSError as exc:
             raise UsageError(f"--out {args.out!r}: {exc.strerror}") from None
     if args.json:
-        print(json.dumps(metrics.as_dict(), allow_nan=False))
+        summary: dict[str, Any] = metrics.as_dict()
+        if convergence is not None:
+            summary["convergence"] = convergence
+        print(json.dumps(summary, allow_nan=False))
     else:
-        print(_report(scenario, result, metrics, args.out))
+        print(_report(scenario, result, metrics, args.out, convergence))
     return 0
 
 
 def _report(
-    scenario: Scenario, result: SimulationResult, m: SimulationMetrics, out: str | None
+    scenario: Scenario,
+    result: SimulationResult,
+    m: SimulationMetrics,
+    out: str | None,
+    convergence: dict[str, float] | None,
 ) -> str:
     speed = scenario.params.speed
     lines = [
@@ -152,6 +167,10 @@ def _report(
         f"  friction c_e          {m.energy_friction_j:.4g} J",
         f"  energy balance error  {m.energy_balance_error:.2e} (relative)",
     ]
+    if convergence is not None:
+        key, change = worst(convergence)
+        verdict = "converged" if change <= CAUTION_LIMIT else "CAUTION: no converged answer"
+        lines.append(f"  at half the step      largest change {change:.2%} ({key}): {verdict}")
     if out:
         lines.append(f"  time series written   {out}")
     return "\n".join(lines)

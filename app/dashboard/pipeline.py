@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from model.controllers import CONTROLLER_NAMES, IGNORED_PARAMS
+from model.convergence import relative_differences
 from model.estimate import EstimatedResponse, estimate_from_series
 from model.freq_models import ModelName
 from model.params import SuspensionParams
@@ -43,6 +44,7 @@ __all__ = [
     "TimeCache",
     "compute_frequency",
     "compute_time",
+    "verify_time",
 ]
 
 DISPLAY_FREQ_HZ = np.logspace(-1.0, 2.0, 241)
@@ -282,6 +284,7 @@ class TimeCache:
 
     def __init__(self, max_runs: int = 9) -> None:
         self._runs: OrderedDict[Hashable, ControllerRun] = OrderedDict()
+        self._checks: OrderedDict[Hashable, dict[str, float]] = OrderedDict()
         self._max_runs = max_runs
         self._lock = threading.Lock()
 
@@ -301,10 +304,23 @@ class TimeCache:
             while len(self._runs) > self._max_runs:
                 self._runs.popitem(last=False)
 
+    def check(self, key: Hashable) -> dict[str, float] | None:
+        """The cached convergence check of the run ``key``, or None."""
+        with self._lock:
+            return self._checks.get(key)
+
+    def put_check(self, key: Hashable, check: dict[str, float]) -> None:
+        """Store the convergence check of the run ``key``."""
+        with self._lock:
+            self._checks[key] = check
+            while len(self._checks) > self._max_runs:
+                self._checks.popitem(last=False)
+
     def clear(self) -> None:
         """Drop everything (on disconnect)."""
         with self._lock:
             self._runs.clear()
+            self._checks.clear()
 
 
 def compute_time(
@@ -353,3 +369,33 @@ def compute_time(
         key=(scenario.controller, *(keys[n] for n in CONTROLLER_NAMES)),
         road_key=_road_key(scenario),
     )
+
+
+def verify_time(
+    scenario: Scenario,
+    time: TimeOutputs,
+    cache: TimeCache,
+    is_current: Callable[[], bool] = lambda: True,
+) -> dict[str, dict[str, float]] | None:
+    """Each strategy's metrics rerun at half the time step: strategy → metric → relative change
+    (:func:`model.convergence.verify`; cached by run). None if newer inputs arrived meanwhile.
+
+    Raises
+    ------
+    ValueError, FloatingPointError
+        If a rerun fails.
+    """
+    out: dict[str, dict[str, float]] = {}
+    for name in (time.selected, *(n for n in CONTROLLER_NAMES if n != time.selected)):
+        key = time.run_keys[name]
+        check = cache.check(key)
+        if check is None:
+            if not is_current():
+                return None
+            strategy = scenario.replace(controller=name)
+            run = time.runs[name]
+            half = strategy.simulate(time_step_s=run.metrics.time_step_s / 2.0)
+            check = relative_differences(run.metrics, strategy.metrics(half))
+            cache.put_check(key, check)
+        out[name] = check
+    return out

@@ -7,6 +7,7 @@ from collections.abc import Callable
 
 from app.dashboard.pipeline import FrequencyOutputs, TimeOutputs
 from model.controllers import CONTROLLER_NAMES, CONTROLLER_SHORT_LABELS
+from model.convergence import CAUTION_LIMIT, worst
 from model.facts import BACK_EMF_SEEDS, ModelFacts
 from model.sim_metrics import SimulationMetrics
 from model.weighting import comfort_band
@@ -24,6 +25,16 @@ _ROWS: tuple[tuple[str, Callable[[SimulationMetrics], float]], ...] = (
     ("mech. in ∫Φ i v [J]", lambda m: m.energy_mechanical_in_j),
 )
 _DELTA_ROWS = 5  # RI, MST, MTD, E, harvested energy
+_METRIC_LABELS = {
+    "ride_index_m_s2": "RI",
+    "max_suspension_travel_m": "MST",
+    "max_tyre_deflection_m": "MTD",
+    "capacitor_voltage_final_v": "final E",
+    "energy_mechanical_in_j": "mech. energy in",
+    "energy_resistor_j": "energy in R",
+    "energy_friction_j": "friction energy",
+    "energy_capacitor_j": "harvested energy",
+}
 
 
 def _fmt(value: float, digits: int = 3) -> str:
@@ -84,13 +95,38 @@ def _deltas(time: TimeOutputs, pinned: TimeOutputs) -> list[str]:
     return ["", title, "", *_table(header, rows)]
 
 
+def _convergence(checks: dict[str, dict[str, float]] | None) -> tuple[list[str], list[str]]:
+    """The table row "at half the step" and the cautions below the table."""
+    if checks is None:
+        return ["at half the step", *("…" for _ in CONTROLLER_NAMES)], []
+    row, cautions = ["at half the step"], []
+    for name in CONTROLLER_NAMES:
+        key, change = worst(checks[name])
+        label = _METRIC_LABELS.get(key, key)
+        if change > CAUTION_LIMIT:
+            row.append(f"⚠ {label} {change:.1%}")
+            cautions.append(
+                f"**⚠ {CONTROLLER_SHORT_LABELS[name]} has no converged answer here:** its "
+                f"{label} changes by {change:.1%} when the time step is halved (more than "
+                f"{CAUTION_LIMIT:.0%}); read its numbers with care."
+            )
+        else:
+            row.append(f"✓ < {CAUTION_LIMIT:.0%}")
+    return row, cautions
+
+
 def metrics_markdown(
     freq: FrequencyOutputs | None,
     time: TimeOutputs | None,
     facts: ModelFacts | None = None,
     pinned: TimeOutputs | None = None,
+    checks: dict[str, dict[str, float]] | None = None,
 ) -> str:
-    """The readout: each model's RI, the time-domain metrics, differences to a pinned design."""
+    """The readout: each model's RI, the time-domain metrics, differences to a pinned design.
+
+    ``checks``: per strategy, each metric's relative change at half the time step
+    (:func:`app.dashboard.pipeline.verify_time`); "…" until it is computed.
+    """
     lines = _models(freq, time, facts) if freq is not None else []
     if time is None:
         return "\n".join([*lines, "", "*time-domain results: computing…*"])
@@ -99,12 +135,14 @@ def metrics_markdown(
     metrics = [time.runs[n].metrics for n in CONTROLLER_NAMES]
     rows = [[label, *(_fmt(value(m)) for m in metrics)] for label, value in _ROWS]
     rows.insert(1, ["comfort (ISO 2631-1)", *(comfort_band(m.ride_index_m_s2) for m in metrics)])
+    converged, cautions = _convergence(checks)
     lines += [
         "",
         f"**Time domain, simulated** ({time.duration_s:g} s at {time.speed_m_s * 3.6:.4g} km/h "
         f"on {time.road_label}; metrics after {time.run.metrics.settle_s:g} s):",
         "",
-        *_table(header, rows),
+        *_table(header, [*rows, converged]),
+        *(f"\n{c}" for c in cautions),
     ]
     if pinned is not None:
         lines += _deltas(time, pinned)

@@ -58,6 +58,7 @@ from app.dashboard.pipeline import (
     TimeOutputs,
     compute_frequency,
     compute_time,
+    verify_time,
 )
 from app.dashboard.psd import psd_figure
 from app.dashboard.readout import metrics_markdown
@@ -128,6 +129,8 @@ class ClientSession:
         self._freq: FrequencyOutputs | None = None
         self._time: TimeOutputs | None = None
         self._time_gen = 0
+        self._checks: dict[str, dict[str, float]] = {}  # of the runs in _checks_for
+        self._checks_for: TimeOutputs | None = None
         self._shown = ShownKeys()
         self._closed = False
         self._applying = threading.local()  # set while this thread sets many controls at once
@@ -308,11 +311,12 @@ class ClientSession:
         """The one recompute path (runs on the worker thread only)."""
         if self._closed:
             return
+        landed: TimeOutputs | None = None
         try:
             if isinstance(request, InputError):
                 self._show_error(str(request), gen)
             else:
-                self._compute_and_show(gen, request, is_current)
+                landed = self._compute_and_show(gen, request, is_current)
         except Exception as exc:  # a bug: tell the page, keep the state, log the traceback
             self._show_error(f"internal error ({type(exc).__name__}: {exc})", gen)
             raise
@@ -320,16 +324,19 @@ class ClientSession:
             with self._request_lock:
                 if is_current():  # every plot of the newest request is sent: resume
                     self.animator.release()
+        if landed is not None and isinstance(request, Scenario):
+            self._verify(gen, request, landed, is_current)
 
     def _compute_and_show(
         self, gen: int, scenario: Scenario, is_current: Callable[[], bool]
-    ) -> None:
+    ) -> TimeOutputs | None:
+        """Compute and send both domains; returns the time-domain result if it landed."""
         t0 = time.perf_counter()
         try:
             freq = compute_frequency(scenario)
         except (ValueError, ArithmeticError) as exc:
             self._show_error(f"the frequency-domain model failed: {exc}", gen)
-            return
+            return None
         t1 = time.perf_counter()
         with self._view_lock:
             self._freq = freq
@@ -338,19 +345,19 @@ class ClientSession:
         sent = time.monotonic()
         self.timings_ms["frequency"] = 1e3 * (t1 - t0)
         if not is_current():
-            return
+            return None
         t2 = time.perf_counter()
         try:
             result = compute_time(scenario, self._cache, is_current)
         except (ValueError, ArithmeticError) as exc:
             self._show_error(f"the time-domain simulation failed: {exc}", gen, time_only=True)
-            return
+            return None
         if result is None or not is_current():
-            return
+            return None
         t3 = time.perf_counter()
         gap = self.FREQUENCY_FIRST_S - (time.monotonic() - sent)
         if gap > 0 and not self.worker.wait_newer(gen, gap):
-            return
+            return None
         with self._view_lock:
             self._time = result
             self._show_results(gen, time_domain=True)
@@ -358,6 +365,24 @@ class ClientSession:
         self.client.flush()
         self.timings_ms["time"] = 1e3 * (t3 - t2)
         self._show_ok(gen)
+        return result
+
+    def _verify(
+        self, gen: int, scenario: Scenario, result: TimeOutputs, is_current: Callable[[], bool]
+    ) -> None:
+        """After the plots are sent: rerun each strategy at half the step and caution the
+        readout where a metric moves by more than 1 % (it has no converged answer)."""
+        try:
+            checks = verify_time(scenario, result, self._cache, is_current)
+        except (ValueError, ArithmeticError):  # e.g. half the step below the smallest allowed
+            return
+        if checks is None or not is_current():
+            return
+        with self._view_lock:
+            if self._time is result:
+                self._checks, self._checks_for = checks, result
+                self._show_results(gen, time_domain=True)
+        self.client.flush()
 
     def _show_results(self, gen: int, time_domain: bool) -> None:
         """Send every view whose content key changed: the one place the plots are sent.
@@ -383,7 +408,8 @@ class ClientSession:
         if not time_domain or result is None:
             return
         facts = self._facts()
-        markdown = metrics_markdown(freq, result, facts)
+        checks = self._checks if self._checks_for is result else None
+        markdown = metrics_markdown(freq, result, facts, checks=checks)
         if self._shown.changed("metrics", markdown):
             v.metrics.content = markdown
         if facts is not None and self._shown.changed("about", True):
