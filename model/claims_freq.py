@@ -208,7 +208,8 @@ def _c1(sweep_r: Table, r_range: Span) -> Claim:
         k = int(np.argmin(ri[sel]))
         ri55 = math.exp(float(np.interp(math.log(5.5), np.log(r), np.log(ri))))
         excess = ri55 / float(ri[sel][k]) - 1.0
-        texts[v] = f"least RI at R = {r[sel][k]:.3g} Ω, RI(5.5 Ω) {_pct(excess)} above it"
+        r_best = _vertex(r[sel], ri[sel], k)
+        texts[v] = f"least RI at R = {r_best:.3g} Ω, RI(5.5 Ω) {_pct(excess)} above it"
         cases.append(fact_case(_kmh(v), excess <= RI_TOLERANCE, f"{_kmh(v)}: {texts[v]}"))
         excess_wide.append(ri55 / float(ri.min()) - 1.0)
         bands.append(_band(r, ri / ri.min() - 1.0, RI_TOLERANCE))
@@ -235,6 +236,16 @@ def _c1(sweep_r: Table, r_range: Span) -> Claim:
     return Claim(
         "C1", "For the PEMSS the RI is lowest near R = 5.5 Ω at every speed (Fig. 4).", (part,)
     )
+
+
+def _vertex(x: Array, y: Array, k: int) -> float:
+    """The x of the minimum of y near grid point k: the parabola through k − 1, k, k + 1 in
+    log x (the grid point itself at an end of the grid)."""
+    if k == 0 or k == x.size - 1:
+        return float(x[k])
+    u = np.log(x[k - 1 : k + 2])
+    a, b, _c = np.polyfit(u, y[k - 1 : k + 2], 2)
+    return math.exp(-b / (2.0 * a)) if a > 0 else float(x[k])
 
 
 def _band(x: Array, f: Array, level: float) -> Span:

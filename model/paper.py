@@ -140,7 +140,7 @@ FULL_SEEDS = 40
 def plan(quick: bool = False) -> ExperimentPlan:
     """The reproduction plan: ISO C roads at 36, 72, 108, 144 km/h, 20 s records.
 
-    Both plans sweep R over 0.5–30 Ω and L_i over 0.5–50 mH in steps of ≤ 2.5 % (cheap and
+    Both plans sweep R over 0.5–30 Ω and L_i over 0.5–50 mH in steps of ≤ 4 % (cheap and
     deterministic) and run every configuration on every road; ``quick`` uses
     :data:`QUICK_SEEDS` seeds per speed instead of :data:`FULL_SEEDS` and the integration step
     :data:`QUICK_TIME_STEP_S` (the record length stays: it changes the comparisons, see the
@@ -148,8 +148,8 @@ def plan(quick: bool = False) -> ExperimentPlan:
     """
     return ExperimentPlan(
         sweep_speeds_m_s=(10.0, 20.0, 30.0, 40.0),
-        r_values_ohm=_grid((0.5, 1.0, 5.5, 20.0, 30.0), 1.025),
-        li_values_h=_grid((0.5e-3, 2e-3, 10e-3, 50e-3), 1.025),
+        r_values_ohm=_grid((0.5, 1.0, 5.5, 20.0, 30.0), 1.04),
+        li_values_h=_grid((0.5e-3, 2e-3, 10e-3, 50e-3), 1.04),
         r_range_ohm=R_RANGE_OHM,
         li_range_h=LI_RANGE_H,
         road="C",

@@ -135,6 +135,9 @@ def _parts(claims: list[Claim]) -> dict[tuple[str, str], object]:
 def test_frequency_claims_on_known_sweeps(r_turn: float, li_pass: float) -> None:
     parts = _parts(frequency_claims(*_synthetic_sweeps(r_turn, li_pass)))
     assert parts[("C1", "")].verdict == HOLDS
+    assert "least RI at R = 5.5 Ω, RI(5.5 Ω) +0.00 % above it at every speed" in (
+        parts[("C1", "")].evidence
+    )
     assert parts[("C2", "G_Zsu with R")].verdict == HOLDS
     assert parts[("C2", "G_Zug with R")].verdict == FAILS  # falls over 1 Ω … r_turn
     for key in (("C2", "G_Zsu with v"), ("C2", "G_Zug with v"), ("C3", "")):
