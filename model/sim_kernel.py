@@ -26,7 +26,10 @@ of the (linear) switching functions, so the model stays positively homogeneous i
 
 All compiled code is in this one module on purpose: numba's on-disk cache of a function is
 invalidated only when *its own* source file changes, so a helper compiled into the loop from
-another module would stay stale in the cache after an edit there.
+another module would stay stale in the cache after an edit there. The helpers of the loop's
+every step are inlined by numba (``inline="always"``), and the loop passes them tuples and
+rows of 2-D arrays rather than 1-D arrays: each array handed to a compiled function or
+swapped costs an atomic reference count, which made up half the loop's time.
 """
 
 from __future__ import annotations
@@ -48,9 +51,10 @@ __all__ = [
     "discrete_state",
     "kernel_constants",
     "locate_switch",
+    "n_switching_functions",
     "road_table",
     "run",
-    "switching_functions",
+    "switching_values",
 ]
 
 N_STATE = 11
@@ -70,10 +74,14 @@ N_SWITCH_VARS = 5
 SMOOTH = 1
 _ROOT_TOL = 1e-10  # bracket width, as a fraction of the step
 _ROOT_ITERATIONS = 60
+_ROW_I = 3  # the switching function i
 _INV_FACTORIAL = tuple(1.0 / math.factorial(n) for n in range(16))
+# The constants of a law (Controller.coeff_array as a tuple): passive (R,); hybrid
+# (α, R_min, R_max); skyhook (R_c, R_min, R_max).
+Law = tuple[float, float, float]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def circuit_mode(v: float, i: float, e: float, phi: float) -> tuple[float, float]:
     """(m, sgn v): m = 1 in regeneration (Φ|v| ≥ E and i·sgn v ≥ 0, Eq. 15), else 0 (Eq. 16).
 
@@ -85,10 +93,10 @@ def circuit_mode(v: float, i: float, e: float, phi: float) -> tuple[float, float
     return mode, sgn
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def discrete_state(
     kind: int,
-    coeffs: NDArray[np.float64],
+    law: Law,
     phi: float,
     vs: float,
     ve: float,
@@ -107,88 +115,153 @@ def discrete_state(
     code = 1 + regen * sgn
     zsu = vs - vu
     if kind == HYBRID:
-        code += 6 * int((coeffs[0] > 0.0) & (vs * zsu >= 0.0))
-        code += 3 * int((coeffs[0] < 1.0) & (-vu * zsu >= 0.0))
+        code += 6 * int((law[0] > 0.0) & (vs * zsu >= 0.0))
+        code += 3 * int((law[0] < 1.0) & (-vu * zsu >= 0.0))
     elif kind == SKYHOOK:
-        ratio = coeffs[0] * vs / zsu
+        ratio = law[0] * vs / zsu
         inside = (zsu != 0.0) & (vs * zsu >= 0.0)
-        clip_low = int(ratio <= coeffs[1])
-        between = int((ratio > coeffs[1]) & (ratio < coeffs[2]))
+        clip_low = int(ratio <= law[1])
+        between = int((ratio > law[1]) & (ratio < law[2]))
         code += 6 - 3 * int(inside) * (2 * clip_low + between)
     return code, float(regen)
 
 
-@njit(cache=True, error_model="numpy")
-def decode_state(kind: int, coeffs: NDArray[np.float64], code: int) -> tuple[float, float, bool]:
+@njit(cache=True, error_model="numpy", inline="always")
+def decode_state(kind: int, law: Law, code: int) -> tuple[float, float, bool]:
     """(q, R [Ω], smooth) of a code; R is meaningless where ``smooth`` (R follows the state)."""
     q = float(code % 3 - 1)
     branch = code // 3  # SMOOTH is branch 1
     if kind == HYBRID:  # the arithmetic of model.controllers.hybrid_resistance
-        alpha, r_min, r_max = coeffs[0], coeffs[1], coeffs[2]
+        alpha, r_min, r_max = law[0], law[1], law[2]
         r_sky = r_min if branch >= 2 else r_max
         r_ground = r_min if branch % 2 == 1 else r_max
         return q, alpha * r_sky + (1.0 - alpha) * r_ground, False
     if kind == SKYHOOK:
         if branch == SMOOTH:
             return q, 0.0, True
-        return q, coeffs[1] if branch == 0 else coeffs[2], False
-    return q, coeffs[0], False
+        return q, law[1] if branch == 0 else law[2], False
+    return q, law[0], False
 
 
-def switching_functions(kind: int, coeffs: NDArray[np.float64], phi: float) -> NDArray[np.float64]:
-    """Rows g with g·x = a switching function of x = (ż_s, ż_EMD, ż_u, i, E) (module docstring)."""
-    rows = [[1.0, -1.0, 0.0, 0.0, 0.0], [phi, -phi, 0.0, 0.0, -1.0]]
-    rows += [[phi, -phi, 0.0, 0.0, 1.0], [0.0, 0.0, 0.0, 1.0, 0.0]]
+@njit(cache=True, error_model="numpy")
+def n_switching_functions(kind: int, law: Law) -> int:
+    """How many switching functions :func:`switching_values` writes for the law ``kind``."""
     if kind == HYBRID:
-        if coeffs[0] > 0.0:
-            rows.append([1.0, 0.0, 0.0, 0.0, 0.0])
-        if coeffs[0] < 1.0:
-            rows.append([0.0, 0.0, 1.0, 0.0, 0.0])
-        rows.append([1.0, 0.0, -1.0, 0.0, 0.0])
+        return 5 + int(law[0] > 0.0) + int(law[0] < 1.0)
+    return 7 if kind == SKYHOOK else 4
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def switching_values(
+    kind: int,
+    law: Law,
+    phi: float,
+    sv: NDArray[np.float64],
+    ix: int,
+    gv: NDArray[np.float64],
+    ig: int,
+) -> None:
+    """The switching functions at x = sv[ix] = (ż_s, ż_EMD, ż_u, i, E) into gv[ig].
+
+    All are linear in x, so the same map takes ẋ to their time derivatives. (Rows of 2-D
+    arrays rather than 1-D arrays: views and array swaps in the loop cost atomic reference
+    counts.)
+    """
+    vs, ve, vu, i, e = sv[ix, 0], sv[ix, 1], sv[ix, 2], sv[ix, 3], sv[ix, 4]
+    v = vs - ve
+    zsu = vs - vu
+    gv[ig, 0] = v
+    gv[ig, 1] = phi * v - e
+    gv[ig, 2] = phi * v + e
+    gv[ig, _ROW_I] = i
+    if kind == HYBRID:
+        gv[ig, 4] = zsu
+        row = 5
+        if law[0] > 0.0:  # the skyhook part has a weight
+            gv[ig, row] = vs
+            row += 1
+        if law[0] < 1.0:  # the groundhook part has a weight
+            gv[ig, row] = vu
     elif kind == SKYHOOK:
-        rows.append([1.0, 0.0, 0.0, 0.0, 0.0])
-        for r_clip in (coeffs[1], coeffs[2]):
-            rows.append([coeffs[0] - r_clip, 0.0, r_clip, 0.0, 0.0])
-    return np.array(rows, dtype=np.float64)
+        gv[ig, 4] = vs
+        gv[ig, 5] = law[0] * vs - law[1] * zsu  # R_c ż_s/ż_su = R_min
+        gv[ig, 6] = law[0] * vs - law[2] * zsu  # R_c ż_s/ż_su = R_max
 
 
 @njit(cache=True, error_model="numpy")
 def hermite_point(
-    theta: float,
-    x0: NDArray[np.float64],
-    d0: NDArray[np.float64],
-    x1: NDArray[np.float64],
-    d1: NDArray[np.float64],
-    out: NDArray[np.float64],
+    theta: float, hs: float, sv: NDArray[np.float64], rows: tuple[int, int, int, int], iw: int
 ) -> None:
-    """Cubic Hermite interpolant at θ ∈ [0, 1] from values x and step-scaled slopes d = h·ẋ."""
+    """Cubic Hermite interpolant at θ ∈ [0, 1] of a step hs [s] into sv[iw].
+
+    ``rows``: the rows of sv holding x and ẋ at the step's start, x and ẋ at its end.
+    """
+    i0, id0, i1, id1 = rows
     t2 = theta * theta
     b01 = t2 * (3.0 - 2.0 * theta)
     b00 = 1.0 - b01
-    b10 = theta * (1.0 - theta) * (1.0 - theta)
-    b11 = t2 * (theta - 1.0)
-    for j in range(out.size):
-        out[j] = b00 * x0[j] + b10 * d0[j] + b01 * x1[j] + b11 * d1[j]
+    b10 = theta * (1.0 - theta) * (1.0 - theta) * hs
+    b11 = t2 * (theta - 1.0) * hs
+    for j in range(sv.shape[1]):
+        sv[iw, j] = b00 * sv[i0, j] + b10 * sv[id0, j] + b01 * sv[i1, j] + b11 * sv[id1, j]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _opposite(a: float, b: float) -> bool:
+    """a and b of opposite signs, neither zero (chained comparisons compile to slow code)."""
+    return (a < 0.0 and b > 0.0) or (a > 0.0 and b < 0.0)
 
 
 @njit(cache=True, error_model="numpy")
-def _cubic_root(g0: float, s0: float, g1: float, s1: float) -> float:
-    """θ just past (by _ROOT_TOL) the zero of the Hermite cubic on a step, found by Illinois.
+def _first_bracket(g0: float, s0: float, g1: float, s1: float, dips: bool) -> tuple[float, float]:
+    """(θ_lo, θ_hi) around the first zero in (0, 1) of the Hermite cubic; θ_hi < 0 if none.
 
-    g0, g1: values at θ = 0, 1 of opposite signs (neither 0); s0, s1: step-scaled
-    slopes. The margin puts the state at θ clearly on g1's side, also when it is evaluated
-    through another arithmetic route (the codes of :func:`discrete_state`).
+    g0, g1: values at θ = 0, 1; s0, s1: slopes times the step. A zero at an end is no
+    crossing (symmetric under g → −g). Where both ends have the same sign, the cubic may still
+    dip across zero and back inside the step (a brief switch): the bracket then ends at its
+    extremum. Hermite's basis bounds |cubic − linear part| by 4/27 (|s0| + |s1|), which rules
+    that out cheaply almost always. ``dips``: whether to look for such a dip at all.
+    """
+    if _opposite(g0, g1):
+        return 0.0, 1.0
+    if not dips or g0 == 0.0 or g1 == 0.0 or (g0 > 0.0) != (g1 > 0.0):
+        return 0.0, -1.0
+    if min(abs(g0), abs(g1)) > (4.0 / 27.0) * (abs(s0) + abs(s1)):
+        return 0.0, -1.0
+    a3 = 2.0 * (g0 - g1) + s0 + s1
+    a2 = 3.0 * (g1 - g0) - 2.0 * s0 - s1
+    disc = a2 * a2 - 3.0 * a3 * s0  # of the derivative s0 + 2 a2 θ + 3 a3 θ²
+    if disc <= 0.0:
+        return 0.0, -1.0
+    q = -(a2 + math.copysign(math.sqrt(disc), a2))
+    best = -1.0
+    for theta in (q / (3.0 * a3), s0 / q):  # the derivative's zeros (stable form)
+        if not (theta > 0.0 and theta < 1.0 and (best < 0.0 or theta < best)):
+            continue
+        if (((a3 * theta + a2) * theta + s0) * theta + g0 > 0.0) != (g0 > 0.0):
+            best = theta  # the cubic is across zero there
+    return 0.0, best
+
+
+@njit(cache=True, error_model="numpy")
+def _cubic_root(g0: float, s0: float, g1: float, s1: float, lo: float, hi: float) -> float:
+    """θ just past (by _ROOT_TOL) a zero of the Hermite cubic in the bracket [lo, hi].
+
+    g0, g1: values at θ = 0, 1; s0, s1: slopes times the step; the cubic has opposite signs
+    at lo and hi. Illinois (modified regula falsi). The margin puts the state at θ clearly on
+    the far side, also when it is evaluated through another arithmetic route (the codes of
+    :func:`discrete_state`).
     """
     a3 = 2.0 * (g0 - g1) + s0 + s1
     a2 = 3.0 * (g1 - g0) - 2.0 * s0 - s1
-    lo, hi = 0.0, 1.0
-    f_lo, f_hi = g0, g1
+    f_lo = ((a3 * lo + a2) * lo + s0) * lo + g0
+    f_hi = ((a3 * hi + a2) * hi + s0) * hi + g0
     last = 0
     for _ in range(_ROOT_ITERATIONS):
         if hi - lo <= _ROOT_TOL:
             break
         c = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
-        if not lo < c < hi:
+        if not (c > lo and c < hi):
             c = 0.5 * (lo + hi)
         f_c = ((a3 * c + a2) * c + s0) * c + g0
         if f_c == 0.0:
@@ -209,42 +282,59 @@ def _cubic_root(g0: float, s0: float, g1: float, s1: float) -> float:
 
 @njit(cache=True, error_model="numpy")
 def locate_switch(
-    x0: NDArray[np.float64],
-    d0: NDArray[np.float64],
-    x1: NDArray[np.float64],
-    d1: NDArray[np.float64],
-    gmat: NDArray[np.float64],
+    hs: float,
+    sv: NDArray[np.float64],
+    gv: NDArray[np.float64],
+    rows: tuple[int, int, int, int],
     kind: int,
-    coeffs: NDArray[np.float64],
+    law: Law,
     phi: float,
     code0: int,
-    work: NDArray[np.float64],
+    iw: int,
+    stiff: bool,
 ) -> tuple[float, int]:
-    """Earliest switch on a step's Hermite interpolant: (θ ∈ (0, 1], code after it).
+    """Earliest switch on the Hermite interpolant of a step hs [s]: (θ ∈ (0, 1], code after).
 
-    x0, x1: switching variables at the step ends; d0, d1: their derivatives times the step;
-    ``gmat`` from :func:`switching_functions`; ``code0`` the state held over the step. Returns
-    (1.0, −1) if no zero of a switching function changes the code.
+    ``rows`` (start value, start derivative, end value, end derivative) index both ``sv``,
+    the switching variables x = (ż_s, ż_EMD, ż_u, i, E) and ẋ, and ``gv``, the switching
+    functions (:func:`switching_values`) and their derivatives; sv[iw] is scratch. ``code0``
+    is the state held over the step. ``stiff``: the coil relaxes within the step (R_lin h/L_i
+    > 1), where the cubic does not follow i between the ends: no dip of i is looked for.
+    Returns (1.0, −1) if no zero of a switching function changes the code.
     """
+    i0, id0, i1, id1 = rows
     best, best_code = 1.0, -1
-    for row in range(gmat.shape[0]):
-        g0 = s0 = g1 = s1 = 0.0
-        for j in range(N_SWITCH_VARS):
-            w = gmat[row, j]
-            g0 += w * x0[j]
-            s0 += w * d0[j]
-            g1 += w * x1[j]
-            s1 += w * d1[j]
-        if not ((g0 < 0.0 < g1) or (g1 < 0.0 < g0)):
-            continue  # (a zero at an end is no crossing: symmetric under x → −x)
-        theta = _cubic_root(g0, s0, g1, s1)
+    for row in range(gv.shape[1]):
+        g0, s0, g1, s1 = gv[i0, row], hs * gv[id0, row], gv[i1, row], hs * gv[id1, row]
+        lo, hi = _first_bracket(g0, s0, g1, s1, not (stiff and row == _ROW_I))
+        if hi < 0.0 or lo >= best:
+            continue
+        theta = _cubic_root(g0, s0, g1, s1, lo, hi)
         if theta >= best:
             continue
-        hermite_point(theta, x0, d0, x1, d1, work)
-        code = discrete_state(kind, coeffs, phi, work[0], work[1], work[2], work[3], work[4])[0]
+        hermite_point(theta, hs, sv, rows, iw)
+        x = (sv[iw, 0], sv[iw, 1], sv[iw, 2], sv[iw, 3], sv[iw, 4])
+        code = discrete_state(kind, law, phi, x[0], x[1], x[2], x[3], x[4])[0]
         if code != code0:
             best, best_code = theta, code
     return best, best_code
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _may_switch(
+    hs: float, gv: NDArray[np.float64], rows: tuple[int, int, int, int], stiff: bool
+) -> bool:
+    """Whether a switching function may have a zero inside the step (see locate_switch)."""
+    i0, id0, i1, id1 = rows
+    bound = (4.0 / 27.0) * hs
+    for row in range(gv.shape[1]):
+        a, b = gv[i0, row], gv[i1, row]
+        if _opposite(a, b):
+            return True
+        dips = not (stiff and row == _ROW_I)
+        if dips and min(abs(a), abs(b)) <= bound * (abs(gv[id0, row]) + abs(gv[id1, row])):
+            return True
+    return False
 
 
 def road_table(x: NDArray[np.float64], z: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -284,111 +374,121 @@ def _phi_functions(z: float) -> tuple[float, float, float]:
 
 
 @njit(cache=True, error_model="numpy")
-def _etd_coefficients(rate: float, hs: float, out: NDArray[np.float64]) -> None:
-    """ETDRK4 coefficients of the linear term −rate·i [1/s] over a step hs [s]."""
+def _etd_coefficients(rate: float, hs: float, table: NDArray[np.float64], row: int) -> None:
+    """ETDRK4 coefficients of the linear term −rate·i [1/s] over a step hs [s] → table[row]."""
     z = -rate * hs
-    out[0] = math.exp(0.5 * z)
-    out[1] = out[0] * out[0]
-    out[2] = 0.5 * hs * _phi_functions(0.5 * z)[0]
+    e_half = math.exp(0.5 * z)
+    table[row, 0] = e_half
+    table[row, 1] = e_half * e_half
+    table[row, 2] = 0.5 * hs * _phi_functions(0.5 * z)[0]
     p1, p2, p3 = _phi_functions(z)
-    out[3] = hs * (p1 - 3.0 * p2 + 4.0 * p3)
-    out[4] = hs * (2.0 * p2 - 4.0 * p3)
-    out[5] = hs * (4.0 * p3 - p2)
+    table[row, 3] = hs * (p1 - 3.0 * p2 + 4.0 * p3)
+    table[row, 4] = hs * (2.0 * p2 - 4.0 * p3)
+    table[row, 5] = hs * (4.0 * p3 - p2)
 
 
-@njit(cache=True, error_model="numpy")
-def _state_resistance(y: NDArray[np.float64], coeffs: NDArray[np.float64]) -> float:
-    """R = R_c ż_s/ż_su [Ω] of the skyhook law between its clips, continued a little beyond."""
-    r = coeffs[0] * y[3] / (y[3] - y[5])
-    if not r >= 0.5 * coeffs[1]:  # (also NaN) far outside the branch: a guard only
-        r = 0.5 * coeffs[1]
-    return min(r, 2.0 * coeffs[2])
+@njit(cache=True, error_model="numpy", inline="always")
+def _state_resistance(w: NDArray[np.float64], iy: int, law: Law) -> float:
+    """R = R_c ż_s/ż_su [Ω] at the state w[iy] (the skyhook law between its clips).
 
-
-@njit(cache=True, error_model="numpy")
-def _derivatives(
-    y: NDArray[np.float64],
-    zg: float,
-    q: float,
-    r_held: float,
-    smooth: bool,
-    coeffs: NDArray[np.float64],
-    r_lin: float,
-    c: NDArray[np.float64],
-    dy: NDArray[np.float64],
-) -> float:
-    """Right-hand side without the coil's linear term −(R_lin/L_i) i; returns z̈_s [m/s²].
-
-    q = m·sgn(ż_sE) of the held circuit state; R is ``r_held``, or follows the state where
-    ``smooth``.
+    Continued a little beyond the clips (stages of a step may go there), and bounded far
+    beyond them as a guard only.
     """
+    r = law[0] * w[iy, 3] / (w[iy, 3] - w[iy, 5])
+    if not r >= 0.5 * law[1]:  # (also NaN)
+        r = 0.5 * law[1]
+    return min(r, 2.0 * law[2])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _derivatives(
+    w: NDArray[np.float64],
+    iy: int,
+    zg: float,
+    held: tuple[float, float, bool, float],
+    law: Law,
+    c: NDArray[np.float64],
+    idy: int,
+) -> None:
+    """Right-hand side at the state w[iy] into w[idy], without the linear term −(R_lin/L_i) i.
+
+    ``held`` = (q, R, smooth, R_lin): q = m·sgn(ż_sE) of the held circuit state; R [Ω] is
+    held, or follows the state where ``smooth``; R_lin [Ω] is integrated exactly.
+    """
+    q, r_held, smooth, r_lin = held
     ks, ka, kt, phi, ce = c[3], c[4], c[5], c[6], c[8]
-    zs, ze, zu, vs, ve, vu, i, e = y[0], y[1], y[2], y[3], y[4], y[5], y[6], y[7]
-    r = _state_resistance(y, coeffs) if smooth else r_held
+    zs, ze, zu, vs, ve, vu = w[iy, 0], w[iy, 1], w[iy, 2], w[iy, 3], w[iy, 4], w[iy, 5]
+    i, e = w[iy, 6], w[iy, 7]
+    r = _state_resistance(w, iy, law) if smooth else r_held
     v = vs - ve
     fs = -ks * (zs - zu) - phi * i - ce * v
     fe = -ka * (ze - zu) + phi * i + ce * v
-    acc_s = c[11] * fs + c[12] * fe
-    dy[0] = vs
-    dy[1] = ve
-    dy[2] = vu
-    dy[3] = acc_s
-    dy[4] = c[12] * fs + c[13] * fe
-    dy[5] = (ka * (ze - zu) + ks * (zs - zu) - kt * (zu - zg)) * c[14]
-    dy[6] = (phi * v - q * e - (r - r_lin) * i) * c[15]
-    dy[7] = q * i * c[16]
-    dy[8] = phi * i * v
-    dy[9] = r * i * i
-    dy[10] = ce * v * v
-    return acc_s
+    w[idy, 0] = vs
+    w[idy, 1] = ve
+    w[idy, 2] = vu
+    w[idy, 3] = c[11] * fs + c[12] * fe
+    w[idy, 4] = c[12] * fs + c[13] * fe
+    w[idy, 5] = (ka * (ze - zu) + ks * (zs - zu) - kt * (zu - zg)) * c[14]
+    w[idy, 6] = (phi * v - q * e - (r - r_lin) * i) * c[15]
+    w[idy, 7] = q * i * c[16]
+    w[idy, 8] = phi * i * v
+    w[idy, 9] = r * i * i
+    w[idy, 10] = ce * v * v
 
 
-@njit(cache=True, error_model="numpy")
+# Rows of the work array of run(): two states and two derivatives (a step's start and end,
+# exchanged by index), and the stages of the step.
+_TMP, _K2, _K3, _K4, _N_WORK = 4, 5, 6, 7, 8
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _etd_step(
-    y: NDArray[np.float64],
-    k1: NDArray[np.float64],
+    w: NDArray[np.float64],
+    iy: int,
+    ik1: int,
     hs: float,
     zg_mid: float,
     zg_end: float,
-    coef: NDArray[np.float64],
-    q: float,
-    r_held: float,
-    smooth: bool,
-    coeffs: NDArray[np.float64],
-    r_lin: float,
+    table: NDArray[np.float64],
+    ic: int,
+    held: tuple[float, float, bool, float],
+    law: Law,
     c: NDArray[np.float64],
-    work: NDArray[np.float64],
-    y1: NDArray[np.float64],
+    iy1: int,
 ) -> None:
-    """One ETDRK4 step of size hs [s] from y (derivative k1 given) into y1, state held.
+    """One ETDRK4 step of size hs [s] from w[iy] (derivative w[ik1] given) into w[iy1].
 
-    ``work`` is a (4, N_STATE) scratch array. E is kept from falling: the rectifier never
-    discharges the capacitor, whatever the stage values of i.
+    Coefficients table[ic] (:func:`_etd_coefficients`), state ``held``. E is kept from
+    falling: the rectifier never discharges the capacitor, whatever the stage values of i.
     """
-    tmp, k2, k3, k4 = work[0], work[1], work[2], work[3]
-    i0 = y[6]
+    i0 = w[iy, 6]
     for j in range(N_STATE):
-        tmp[j] = y[j] + 0.5 * hs * k1[j]
-    tmp[6] = coef[0] * i0 + coef[2] * k1[6]
-    ia = tmp[6]
-    _derivatives(tmp, zg_mid, q, r_held, smooth, coeffs, r_lin, c, k2)
+        w[_TMP, j] = w[iy, j] + 0.5 * hs * w[ik1, j]
+    w[_TMP, 6] = table[ic, 0] * i0 + table[ic, 2] * w[ik1, 6]
+    ia = w[_TMP, 6]
+    _derivatives(w, _TMP, zg_mid, held, law, c, _K2)
     for j in range(N_STATE):
-        tmp[j] = y[j] + 0.5 * hs * k2[j]
-    tmp[6] = coef[0] * i0 + coef[2] * k2[6]
-    _derivatives(tmp, zg_mid, q, r_held, smooth, coeffs, r_lin, c, k3)
+        w[_TMP, j] = w[iy, j] + 0.5 * hs * w[_K2, j]
+    w[_TMP, 6] = table[ic, 0] * i0 + table[ic, 2] * w[_K2, 6]
+    _derivatives(w, _TMP, zg_mid, held, law, c, _K3)
     for j in range(N_STATE):
-        tmp[j] = y[j] + hs * k3[j]
-    tmp[6] = coef[0] * ia + coef[2] * (2.0 * k3[6] - k1[6])
-    _derivatives(tmp, zg_end, q, r_held, smooth, coeffs, r_lin, c, k4)
+        w[_TMP, j] = w[iy, j] + hs * w[_K3, j]
+    w[_TMP, 6] = table[ic, 0] * ia + table[ic, 2] * (2.0 * w[_K3, 6] - w[ik1, 6])
+    _derivatives(w, _TMP, zg_end, held, law, c, _K4)
     for j in range(N_STATE):
-        y1[j] = y[j] + hs / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j])
-    y1[6] = coef[1] * i0 + coef[3] * k1[6] + coef[4] * (k2[6] + k3[6]) + coef[5] * k4[6]
-    y1[7] = max(y1[7], y[7])
+        w[iy1, j] = w[iy, j] + hs / 6.0 * (w[ik1, j] + 2.0 * (w[_K2, j] + w[_K3, j]) + w[_K4, j])
+    w[iy1, 6] = (
+        table[ic, 1] * i0
+        + table[ic, 3] * w[ik1, 6]
+        + table[ic, 4] * (w[_K2, 6] + w[_K3, 6])
+        + table[ic, 5] * w[_K4, 6]
+    )
+    w[iy1, 7] = max(w[iy1, 7], w[iy, 7])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _road_at(
-    t: float, road: NDArray[np.float64], frame: NDArray[np.float64], j: int
+    t: float, road: NDArray[np.float64], frame: tuple[float, float, float], j: int
 ) -> tuple[float, int]:
     """z_g(t) [m] as model.simulation.road_input computes it (np.interp's arithmetic).
 
@@ -406,20 +506,21 @@ def _road_at(
     return (road[2, j] * (pos - road[0, j]) + road[1, j]) - frame[2], j
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _switch_variables(
-    y: NDArray[np.float64],
-    dy: NDArray[np.float64],
-    hs: float,
+    w: NDArray[np.float64],
+    iy: int,
+    idy: int,
     rate: float,
-    x: NDArray[np.float64],
-    d: NDArray[np.float64],
+    sv: NDArray[np.float64],
+    ix: int,
+    ixd: int,
 ) -> None:
-    """x = (ż_s, ż_EMD, ż_u, i, E) of y and d = hs·ẋ (dy plus the linear term −rate·i)."""
+    """sv[ix] = (ż_s, ż_EMD, ż_u, i, E) of w[iy]; sv[ixd] its derivative: w[idy] − rate·i."""
     for j in range(N_SWITCH_VARS):
-        x[j] = y[3 + j]
-        d[j] = hs * dy[3 + j]
-    d[3] -= hs * rate * y[6]
+        sv[ix, j] = w[iy, 3 + j]
+        sv[ixd, j] = w[idy, 3 + j]
+    sv[ixd, 3] -= rate * w[iy, 6]
 
 
 @njit(cache=True, error_model="numpy")
@@ -431,7 +532,7 @@ def _full_step_coefficients(
         if keys[row] == rate:
             return row, slot
     keys[slot] = rate
-    _etd_coefficients(rate, h, table[slot])
+    _etd_coefficients(rate, h, table, slot)
     return slot, (slot + 1) % keys.size
 
 
@@ -444,95 +545,110 @@ def run(
     c: NDArray[np.float64],
     kind: int,
     coeffs: NDArray[np.float64],
-    gmat: NDArray[np.float64],
     max_events: int,
 ) -> NDArray[np.float64]:
     """Integrate ``n_steps`` steps of size h [s] from rest; outputs (N_OUT, n_steps + 1).
 
     ``road``, ``frame``: the road input z_g(t) (:func:`_road_at`); ``c`` from
-    :func:`kernel_constants`; ``gmat`` from :func:`model.switching.switching_functions`. Each
-    step is restarted at every located switch, at most ``max_events`` times; after that the
-    state is held to the step's end.
+    :func:`kernel_constants`. Each step is restarted at every located switch, at most
+    ``max_events`` times; after that the state is held to the step's end.
     """
+    law = (coeffs[0], coeffs[1], coeffs[2])  # a tuple: arrays passed around cost refcounts
+    road_frame = (frame[0], frame[1], frame[2])
     out = np.zeros((N_OUT, n_steps + 1))
-    y = np.zeros(N_STATE)
-    y1 = np.zeros(N_STATE)
-    k1 = np.zeros(N_STATE)
-    f1 = np.zeros(N_STATE)
-    work = np.zeros((4, N_STATE))
-    sv = np.zeros((5, N_SWITCH_VARS))  # x0, d0, x1, d1 and scratch of locate_switch
+    w = np.zeros((_N_WORK, N_STATE))
+    iy, iy1, ik, ik1 = 0, 1, 2, 3  # state and derivative at a step's start, at its end
+    # x = (ż_s, ż_EMD, ż_u, i, E) and ẋ at a step's start and end, scratch; the switching
+    # functions and their derivatives at the start and end (rows exchanged by index)
+    sv = np.zeros((5, N_SWITCH_VARS))
+    gv = np.zeros((4, n_switching_functions(kind, law)))
+    sw, sw1 = (0, 1, 2, 3), (2, 3, 0, 1)
+    table = np.zeros((_CACHE + 1, _N_COEF))  # full-step coefficients; the last row: sub-steps
     keys = np.full(_CACHE, -1.0)
-    table = np.zeros((_CACHE, _N_COEF))
-    sub = np.zeros(_N_COEF)
     phi, inv_li = c[6], c[15]
     slot = row = j_road = 0
-    code, mode = discrete_state(kind, coeffs, phi, 0.0, 0.0, 0.0, 0.0, 0.0)
-    q, r, smooth = decode_state(kind, coeffs, code)
-    r_lin = r
+    code, mode = discrete_state(kind, law, phi, 0.0, 0.0, 0.0, 0.0, 0.0)
+    q, r, smooth = decode_state(kind, law, code)
+    held = (q, r, smooth, r)
     zg_start = 0.0
+    _derivatives(w, iy, zg_start, held, law, c, ik)
+    fresh = True  # the switching functions at the step's start are to be computed
     for n in range(n_steps + 1):
         t_n = n * h
-        if smooth:
-            r_now = _state_resistance(y, coeffs)
-            if abs(r_now - r_lin) > _R_LIN_DRIFT * r_lin:
-                r_lin = r_now
-        else:
-            r_lin = r
-        acc_s = _derivatives(y, zg_start, q, r, smooth, coeffs, r_lin, c, k1)
+        if smooth:  # renew the exactly integrated part of R where R has drifted from it
+            r_now = _state_resistance(w, iy, law)
+            if abs(r_now - held[3]) > _R_LIN_DRIFT * held[3]:
+                held = (q, r, smooth, r_now)
+                _derivatives(w, iy, zg_start, held, law, c, ik)
+                fresh = True
         for j in range(N_STATE):
-            out[j, n] = y[j]
-        out[_ACC, n] = acc_s
-        out[_R, n] = coeffs[0] * y[3] / (y[3] - y[5]) if smooth else r  # the law's value
+            out[j, n] = w[iy, j]
+        out[_ACC, n] = w[ik, 3]
+        out[_R, n] = law[0] * w[iy, 3] / (w[iy, 3] - w[iy, 5]) if smooth else r  # the law's
         out[_MODE, n] = mode
         out[_ZG, n] = zg_start
         if n == n_steps:
             break
-        zg_half, j_road = _road_at(t_n + 0.5 * h, road, frame, j_road)
-        zg_end, j_road = _road_at(t_n + h, road, frame, j_road)
+        zg_half, j_road = _road_at(t_n + 0.5 * h, road, road_frame, j_road)
+        zg_end, j_road = _road_at(t_n + h, road, road_frame, j_road)
         s = 0.0  # position inside the step [s]
         events = 0
+        if fresh:
+            _switch_variables(w, iy, ik, held[3] * inv_li, sv, sw[0], sw[1])
+            switching_values(kind, law, phi, sv, sw[0], gv, sw[0])
+            switching_values(kind, law, phi, sv, sw[1], gv, sw[1])
         while True:
             hs = h - s
+            rate = held[3] * inv_li
             if s == 0.0:
-                if r_lin * inv_li != keys[row]:
-                    row, slot = _full_step_coefficients(r_lin * inv_li, h, keys, table, slot)
-                coef = table[row]
+                if rate != keys[row]:
+                    row, slot = _full_step_coefficients(rate, h, keys, table, slot)
+                ic = row
                 zg_mid = zg_half
             else:
-                _etd_coefficients(r_lin * inv_li, hs, sub)
-                coef = sub
-                zg_mid, j_road = _road_at(t_n + s + 0.5 * hs, road, frame, j_road)
-            _etd_step(y, k1, hs, zg_mid, zg_end, coef, q, r, smooth, coeffs, r_lin, c, work, y1)
-            code1, mode = discrete_state(kind, coeffs, phi, y1[3], y1[4], y1[5], y1[6], y1[7])
-            if code1 == code or events >= max_events:
-                break
-            # A switch inside the step: find it on the step's Hermite interpolant.
-            _derivatives(y1, zg_end, q, r, smooth, coeffs, r_lin, c, f1)
-            _switch_variables(y, k1, hs, r_lin * inv_li, sv[0], sv[1])
-            _switch_variables(y1, f1, hs, r_lin * inv_li, sv[2], sv[3])
-            theta, code_new = locate_switch(
-                sv[0], sv[1], sv[2], sv[3], gmat, kind, coeffs, phi, code, sv[4]
+                ic = _CACHE
+                _etd_coefficients(rate, hs, table, ic)
+                zg_mid, j_road = _road_at(t_n + s + 0.5 * hs, road, road_frame, j_road)
+            _etd_step(w, iy, ik, hs, zg_mid, zg_end, table, ic, held, law, c, iy1)
+            _derivatives(w, iy1, zg_end, held, law, c, ik1)
+            code1, mode = discrete_state(
+                kind, law, phi, w[iy1, 3], w[iy1, 4], w[iy1, 5], w[iy1, 6], w[iy1, 7]
             )
+            _switch_variables(w, iy1, ik1, rate, sv, sw[2], sw[3])
+            switching_values(kind, law, phi, sv, sw[2], gv, sw[2])
+            switching_values(kind, law, phi, sv, sw[3], gv, sw[3])
+            stiff = rate * hs > 1.0
+            if events >= max_events or not (code1 != code or _may_switch(hs, gv, sw, stiff)):
+                break
+            theta, code_new = locate_switch(hs, sv, gv, sw, kind, law, phi, code, 4, stiff)
             tau = theta * hs
             if code_new < 0 or hs - tau < _TAU_MIN * h:
                 break  # none found, or at the step's end: switch there
             if tau >= _TAU_MIN * h:
-                _etd_coefficients(r_lin * inv_li, tau, sub)
-                zg_mid, j_road = _road_at(t_n + s + 0.5 * tau, road, frame, j_road)
-                zg_s, j_road = _road_at(t_n + s + tau, road, frame, j_road)
-                _etd_step(y, k1, tau, zg_mid, zg_s, sub, q, r, smooth, coeffs, r_lin, c, work, y1)
-                y, y1 = y1, y
+                _etd_coefficients(rate, tau, table, _CACHE)
+                zg_mid, j_road = _road_at(t_n + s + 0.5 * tau, road, road_frame, j_road)
+                zg_s, j_road = _road_at(t_n + s + tau, road, road_frame, j_road)
+                _etd_step(w, iy, ik, tau, zg_mid, zg_s, table, _CACHE, held, law, c, iy1)
+                iy, iy1 = iy1, iy
                 s += tau
             else:
-                zg_s, j_road = _road_at(t_n + s, road, frame, j_road)
+                zg_s, j_road = _road_at(t_n + s, road, road_frame, j_road)
             code = code_new
-            q, r, smooth = decode_state(kind, coeffs, code)
-            r_lin = _state_resistance(y, coeffs) if smooth else r
-            _derivatives(y, zg_s, q, r, smooth, coeffs, r_lin, c, k1)
+            q, r, smooth = decode_state(kind, law, code)
+            held = (q, r, smooth, _state_resistance(w, iy, law) if smooth else r)
+            _derivatives(w, iy, zg_s, held, law, c, ik)
+            _switch_variables(w, iy, ik, held[3] * inv_li, sv, sw[0], sw[1])
+            switching_values(kind, law, phi, sv, sw[0], gv, sw[0])
+            switching_values(kind, law, phi, sv, sw[1], gv, sw[1])
             events += 1
-        y, y1 = y1, y
+        # the step's end is the next one's start, with its derivative in the held state
+        iy, iy1, ik, ik1 = iy1, iy, ik1, ik
+        sw, sw1 = sw1, sw
         zg_start = zg_end
-        if code1 != code:
+        fresh = code1 != code
+        if fresh:
             code = code1
-            q, r, smooth = decode_state(kind, coeffs, code)
+            q, r, smooth = decode_state(kind, law, code)
+            held = (q, r, smooth, _state_resistance(w, iy, law) if smooth else r)
+            _derivatives(w, iy, zg_start, held, law, c, ik)
     return out

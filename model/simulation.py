@@ -56,11 +56,11 @@ from model import sim_kernel
 from model.controllers import CONTROLLER_NAMES, PASSIVE, Controller, controller_from_name
 from model.params import SuspensionParams
 from model.road_profile import RoadProfile, RoadProfileError
-from model.sim_kernel import switching_functions
 
 __all__ = [
     "SimulationResult",
     "simulate",
+    "integrate",
     "road_input",
     "DEFAULT_TIME_STEP_S",
     "default_time_step",
@@ -269,8 +269,25 @@ def simulate(
         time_step_s = default_time_step(params, controller)
     if not (math.isfinite(time_step_s) and MIN_TIME_STEP_S <= time_step_s <= 1e-3):
         raise ValueError(f"time_step = {time_step_s!r} s is out of range: allowed 1e-5 … 1e-3 s")
-    n_steps = max(round(duration / time_step_s), 1)
-    h = duration / n_steps
+    return integrate(params, controller, profile, duration, time_step_s)
+
+
+def integrate(
+    params: SuspensionParams,
+    controller: Controller,
+    profile: RoadProfile,
+    duration_s: float,
+    time_step_s: float,
+    max_switches_per_step: int = MAX_SWITCHES_PER_STEP,
+) -> SimulationResult:
+    """:func:`simulate` without its checks of the inputs: any step h > 0 [s].
+
+    For convergence studies below the smallest step :func:`simulate` accepts. The step is
+    adjusted to divide ``duration_s`` [s] evenly; ``max_switches_per_step`` bounds the
+    switches located per step (0: R and the circuit mode held over each step).
+    """
+    n_steps = max(round(duration_s / time_step_s), 1)
+    h = duration_s / n_steps
     coeffs = controller.coeff_array()
     x_rate = 1.0 if profile.axis == "time" else params.speed  # as RoadProfile.elevation_at
     frame = np.array([profile.x[0], x_rate, profile.elevation_m[0]])
@@ -282,8 +299,7 @@ def simulate(
         sim_kernel.kernel_constants(params),
         controller.kind,
         coeffs,
-        switching_functions(controller.kind, coeffs, params.phi),
-        MAX_SWITCHES_PER_STEP,
+        max_switches_per_step,
     )
     if not np.all(np.isfinite(out[:, -1])):
         raise FloatingPointError("the simulation diverged (non-finite state)")
