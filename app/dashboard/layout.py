@@ -37,6 +37,7 @@ class DashboardViews:
     paper_plot: viser.GuiPlotlyHandle
     paper_claims: viser.GuiMarkdownHandle
     about: viser.GuiMarkdownHandle
+    explore: viser.GuiTabHandle
     panels: tuple[viser.PanelHandle, ...]
 
 
@@ -82,6 +83,7 @@ def build_views(gui: viser.GuiApi, facts: ModelFacts | None) -> DashboardViews:
             paper_placeholder("choose a figure above"), aspect=0.75, visible=False
         )
         paper_claims = gui.add_markdown("")
+    explore = time_panel.add_tab("Explore", icon=Icon.CHART_DOTS)  # filled by the session
     with time_panel.add_tab("About the model", icon=Icon.INFO_CIRCLE):
         about = gui.add_markdown(about_markdown(facts))
     return DashboardViews(
@@ -95,5 +97,6 @@ def build_views(gui: viser.GuiApi, facts: ModelFacts | None) -> DashboardViews:
         paper_plot=paper_plot,
         paper_claims=paper_claims,
         about=about,
+        explore=explore,
         panels=(freq_panel, time_panel),
     )

@@ -41,6 +41,7 @@ from app.dashboard.controls import (
     set_parameters,
     set_value,
 )
+from app.dashboard.explore_tab import ExploreTab
 from app.dashboard.files import (
     SCENARIO_FILE_NAME,
     describe_profile,
@@ -154,6 +155,12 @@ class ClientSession:
             paper, apply=self._apply_scenario,
             report=lambda message: self._show_error(message, notify=True),
         )  # fmt: skip
+        with v.explore:
+            self.explore = ExploreTab(
+                client.gui, apply=self._apply_scenario,
+                report=lambda message: self._show_error(message, notify=True),
+                current=lambda: read_scenario(self.controls, self._profile),
+            )  # fmt: skip
         self._connect_callbacks()
         self.worker.start()
         self.animator.start()
@@ -470,6 +477,7 @@ class ClientSession:
         """Stop both threads and drop the results (on disconnect)."""
         self._closed = True
         self.paper_tab.close()
+        self.explore.close()
         self.worker.stop()
         self.animator.stop()
         self._cache.clear()
