@@ -151,6 +151,8 @@ def _progress_bar(bar: tqdm) -> Callable[[int, int, Any], None]:
     def update(done: int, total: int, _snapshot: Any) -> None:
         bar.total = max(total, done)
         bar.update(done - bar.n)
+        if done == total:
+            bar.refresh()
 
     return update
 
@@ -172,7 +174,10 @@ def run_explore(args: argparse.Namespace) -> int:
         with Engine(args.workers, args.scheduler) as engine:
             t1 = time.perf_counter()
             workers = engine.n_workers
-            with tqdm(total=0, unit="run", desc="explore", file=sys.stderr, mininterval=0.5) as bar:
+            upper = study.samples * study.n_seeds * (generations or 1)  # corrected as it runs
+            with tqdm(
+                total=upper, unit="run", desc="explore", file=sys.stderr, mininterval=0.5
+            ) as bar:
                 if generations is None:
                     result = run_study(engine, study, _progress_bar(bar))
                 else:
@@ -223,7 +228,8 @@ def _report(result: StudyResult, s: dict[str, Any], files: StudyFiles) -> str:
             f"{CONTROLLER_LABELS[study.strategy]} on road {study.road}, "
             f"{study.base.speed * 3.6:.4g} km/h, {study.duration_s:g} s per run",
             f"  designs            {s['n_designs']} ({s['n_without_results']} without results)",
-            f"  runs               {s['n_runs']} ({study.n_seeds} road seeds each)",
+            f"  runs               {s['n_runs']} ({study.n_seeds} road seed"
+            f"{'s' if study.n_seeds > 1 else ''} each)",
             f"  workers            {s['workers']}",
             f"  wall time          {s['wall_s']:.3g} s (cluster start {s['start_s']:.2g} s), "
             f"{s['runs_per_s']:.4g} runs/s",

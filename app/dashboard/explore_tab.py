@@ -319,7 +319,8 @@ class ExploreTab:
         goals = ", ".join(o.description for o in s.objectives)
         without = int((~result.has_result).sum())
         return (
-            f"✓ {len(result.designs)} designs × {s.n_seeds} road seeds = {len(result.runs)} "
+            f"✓ {len(result.designs)} designs × {s.n_seeds} road seed{'s' if s.n_seeds > 1 else ''}"
+            f" = {len(result.runs)} "
             f"runs in {seconds:.1f} s; Pareto set ({goals}): {len(result.pareto_ids)} designs "
             f"— {', '.join(map(str, result.pareto_ids[:20]))}"
             f"{' …' if len(result.pareto_ids) > 20 else ''}. {interval_note(s.n_seeds)}."
