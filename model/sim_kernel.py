@@ -593,6 +593,7 @@ def run(
         zg_end, j_road = _road_at(t_n + h, road, road_frame, j_road)
         s = 0.0  # position inside the step [s]
         events = 0
+        held_off = False
         if fresh:
             _switch_variables(w, iy, ik, held[3] * inv_li, sv, sw[0], sw[1])
             switching_values(kind, law, phi, sv, sw[0], gv, sw[0])
@@ -618,9 +619,27 @@ def run(
             switching_values(kind, law, phi, sv, sw[2], gv, sw[2])
             switching_values(kind, law, phi, sv, sw[3], gv, sw[3])
             stiff = rate * hs > 1.0
+            if events >= max_events and code1 != code and code % 3 != 1 and not held_off:
+                # Chattering between regeneration and dissipation (E sliding along Φ|ż_sE|):
+                # hold dissipation to the step's end, so that E does not overshoot Φ|ż_sE|.
+                held_off = True
+                code = code - code % 3 + 1
+                q, r, smooth = decode_state(kind, law, code)
+                held = (q, r, smooth, held[3])
+                zg_s, j_road = _road_at(t_n + s, road, road_frame, j_road)
+                _derivatives(w, iy, zg_s, held, law, c, ik)
+                continue
             if events >= max_events or not (code1 != code or _may_switch(hs, gv, sw, stiff)):
                 break
             theta, code_new = locate_switch(hs, sv, gv, sw, kind, law, phi, code, 4, stiff)
+            if code_new < 0 and code1 != code and events > 0:
+                # No zero since the restart, yet the state changed: at the restart the state
+                # was still on the other side (the interpolated switch came early, or the
+                # motion slides along a switching surface). Retake it in the law's state there.
+                x = (w[iy, 3], w[iy, 4], w[iy, 5], w[iy, 6], w[iy, 7])
+                code_here = discrete_state(kind, law, phi, x[0], x[1], x[2], x[3], x[4])[0]
+                if code_here != code:
+                    theta, code_new = 0.0, code_here
             tau = theta * hs
             if code_new < 0 or hs - tau < _TAU_MIN * h:
                 break  # none found, or at the step's end: switch there
