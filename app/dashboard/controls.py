@@ -13,18 +13,34 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, TypeVar
 
 import viser
 from viser import Icon
 
-from app.dashboard.pipeline import ANIMATION_RATE_HZ, dashboard_scenario
-from model.controllers import CONTROLLER_LABELS, CONTROLLER_NAMES
-from model.params import PARAM_DESCRIPTIONS, SuspensionParams
-from model.road import ISO_CLASSES, ROAD_NAMES
+from app.dashboard.pipeline import dashboard_scenario
+from app.dashboard.specs import (
+    ADVANCED,
+    CSV_FORMAT_HINT,
+    DEFAULT_EXAGGERATION,
+    DEFAULT_RATE,
+    EVENT_BOXES,
+    RATE_OPTIONS,
+    ROAD_OPTIONS,
+    SCENARIO_HINT,
+    SERIES_HINT,
+    SLIDERS,
+    STRATEGY_OPTIONS,
+    ControlSpec,
+    InputError,
+    label_of,
+    r_c_range,
+    set_value,
+)
+from model.controllers import CONTROLLER_LABELS
+from model.event_roads import EVENT_KINDS, parse_event_road
+from model.params import SuspensionParams
 from model.road_profile import RoadProfile
-from model.scenario import PROFILE_ROAD, Scenario
-from model.timeseries import OUT_COLUMNS
+from model.scenario import Scenario
 
 __all__ = [
     "ControlSpec",
@@ -48,158 +64,6 @@ __all__ = [
 _PAPER = SuspensionParams()
 
 
-T = TypeVar("T")
-
-
-class InputError(ValueError):
-    """A control holds a value the model cannot use; the message is shown in the page."""
-
-
-def set_value(handle: Any, value: T) -> None:
-    """``handle.value = value`` for a viser input handle.
-
-    viser defines the ``value`` setter apart from its getter, which mypy then takes for a
-    read-only property; this is the one place that assignment is made.
-    """
-    handle.value = value
-
-
-@dataclass(frozen=True)
-class ControlSpec:
-    """One numeric control: label with unit, range and step in display units.
-
-    Attributes
-    ----------
-    name : str
-        Parameter name in :class:`SuspensionParams`.
-    label : str
-        Label with its unit, e.g. ``"L_i [mH]"``.
-    to_si : float
-        SI value = display value × ``to_si``.
-    lo, hi, step : float
-        Allowed range and step (display units).
-    hint : str
-        Tooltip.
-    """
-
-    name: str
-    label: str
-    to_si: float
-    lo: float
-    hi: float
-    step: float
-    hint: str
-
-    def shown(self, params: SuspensionParams) -> float:
-        """This control's value for ``params`` (display units)."""
-        return round(getattr(params, self.name) / self.to_si, 10)
-
-    @property
-    def default(self) -> float:
-        """The paper's value in display units."""
-        return self.shown(_PAPER)
-
-    def check(self, value: float) -> float:
-        """Return ``value`` in SI units.
-
-        Raises
-        ------
-        InputError
-            If ``value`` is not finite or outside [lo, hi] (the message names the range).
-        """
-        v = float(value)
-        tol = 1e-9 * max(abs(self.lo), abs(self.hi), 1.0)
-        if not math.isfinite(v) or v < self.lo - tol or v > self.hi + tol:
-            raise InputError(
-                f"{self.label} = {value:g} is out of range: allowed {self.lo:g} … {self.hi:g}"
-            )
-        return v * self.to_si
-
-
-SLIDERS: tuple[ControlSpec, ...] = (
-    ControlSpec("R", "R [Ω]", 1.0, 0.5, 30.0, 0.1, "Circuit resistance of the passive EMD "
-                "(PEMSS); damping ≈ Φ²/R, so a larger R damps less"),
-    ControlSpec("Li", "L_i [mH]", 1e-3, 0.5, 50.0, 0.1, "Coil inductance of the EMD motor"),
-    ControlSpec("ka", "k_a [kN/m]", 1e3, 20.0, 2000.0, 10.0,
-                "Spring in series with the EMD (modified model of Section 3)"),
-    ControlSpec("alpha", "α [–]", 1.0, 0.0, 1.0, 0.01,
-                "Skyhook/groundhook ratio of the SAEMSS-A on-off hybrid law (0 = groundhook)"),
-    ControlSpec("R_c", "R_c [Ω]", 1.0, _PAPER.R_min, _PAPER.R_max, 0.01,
-                "Constant of the SAEMSS-B continuous skyhook law, R_min < R_c < R_max"),
-    ControlSpec("speed", "speed [km/h]", 1.0 / 3.6, 10.0, 150.0, 1.0, "Vehicle speed"),
-)  # fmt: skip
-"""The six main sliders (issue 4 §2)."""
-
-ADVANCED: tuple[ControlSpec, ...] = (
-    ControlSpec("ms", "m_s [kg]", 1.0, 50.0, 2000.0, 1.0, PARAM_DESCRIPTIONS["ms"]),
-    ControlSpec("mu", "m_u [kg]", 1.0, 5.0, 300.0, 1.0, PARAM_DESCRIPTIONS["mu"]),
-    ControlSpec("ks", "k_s [kN/m]", 1e3, 1.0, 500.0, 0.001, PARAM_DESCRIPTIONS["ks"]),
-    ControlSpec("kt", "k_t [kN/m]", 1e3, 10.0, 5000.0, 0.001, PARAM_DESCRIPTIONS["kt"]),
-    ControlSpec("phi", "Φ [N/A]", 1.0, 1.0, 500.0, 0.1, PARAM_DESCRIPTIONS["phi"]),
-    ControlSpec("Ie", "I_e [kg]", 1.0, 0.1, 500.0, 0.1, PARAM_DESCRIPTIONS["Ie"]),
-    ControlSpec("ce", "c_e [N·s/m]", 1.0, 0.0, 5000.0, 1.0, PARAM_DESCRIPTIONS["ce"]),
-    ControlSpec("m_emd", "m_EMD [kg]", 1.0, 0.5, 200.0, 0.1, PARAM_DESCRIPTIONS["m_emd"]),
-    ControlSpec("c_cap", "c_cap [F]", 1.0, 0.01, 1000.0, 0.01, PARAM_DESCRIPTIONS["c_cap"]),
-    ControlSpec("R_min", "R_min [Ω]", 1.0, 0.05, 50.0, 0.01, PARAM_DESCRIPTIONS["R_min"]),
-    ControlSpec("R_max", "R_max [Ω]", 1.0, 0.1, 100.0, 0.01, PARAM_DESCRIPTIONS["R_max"]),
-)
-"""Every other parameter of MODEL.md §1 (the "advanced" folder)."""
-
-STRATEGY_OPTIONS: dict[str, str] = {CONTROLLER_LABELS[n]: n for n in CONTROLLER_NAMES}
-"""Dropdown label → controller name."""
-
-ROAD_OPTIONS: dict[str, str] = {
-    "smooth highway (paper)": ROAD_NAMES[0],
-    **{f"ISO 8608 class {c}": c for c in ISO_CLASSES},
-    "uploaded CSV": PROFILE_ROAD,
-}
-"""Dropdown label → road name of the scenario."""
-
-RATE_OPTIONS: dict[str, float] = {"0.05×": 0.05, "0.1×": 0.1, "0.25×": 0.25, "0.5×": 0.5,
-                                  "1× (real time)": 1.0}  # fmt: skip
-DEFAULT_RATE = "0.25×"
-DEFAULT_EXAGGERATION = 5.0
-CSV_FORMAT_HINT = (
-    "CSV with header `distance_m,elevation_m` (profile along the road, passed at the chosen "
-    "speed) or `time_s,elevation_m` (elevation met by the tyre over time), one row per sample."
-)
-SCENARIO_HINT = (
-    "A scenario JSON downloaded from this page (or written for `emd-lab sim --scenario`): "
-    "sets every parameter, the strategy, the road and its seed; a stored road profile loads "
-    "like an uploaded CSV."
-)
-SERIES_HINT = (
-    f"Time series of the animated strategy, columns {', '.join(OUT_COLUMNS)} — at the run's "
-    f"stored resolution, {ANIMATION_RATE_HZ:g} Hz (every n-th integration step, plus the final "
-    "one); `emd-lab sim --scenario FILE --out series.csv` writes every step"
-)
-
-
-def label_of(options: dict[str, str], key: str) -> str:
-    """The dropdown label of ``key`` in ``options`` (label → key).
-
-    Raises
-    ------
-    InputError
-        If no option has that key.
-    """
-    for label, value in options.items():
-        if value == key:
-            return label
-    raise InputError(f"{key!r} is not one of {', '.join(options.values())}")
-
-
-def r_c_range(r_min: float, r_max: float) -> tuple[float, float]:
-    """Allowed R_c [Ω]: strictly inside (R_min, R_max), on the R_c slider's 0.01 Ω grid.
-
-    The one place of the rule R_min < R_c < R_max in the dashboard: the slider's range follows
-    it, and a scenario whose R_c is outside it does not fit the controls.
-    """
-    lo = math.floor(r_min * 100.0 + 1.0 + 1e-9) / 100.0
-    hi = math.ceil(r_max * 100.0 - 1.0 - 1e-9) / 100.0
-    return lo, max(hi, lo)
-
-
 @dataclass(frozen=True)
 class DashboardControls:
     """Handles of every control of one tab (built by :func:`build_controls`)."""
@@ -209,6 +73,7 @@ class DashboardControls:
     strategy: viser.GuiDropdownHandle[str]
     road: viser.GuiDropdownHandle[str]
     seed: viser.GuiNumberHandle[int]
+    events: dict[str, viser.GuiNumberHandle[float]]
     upload: viser.GuiUploadButtonHandle
     road_info: viser.GuiMarkdownHandle
     advanced: dict[str, viser.GuiNumberHandle[float]]
@@ -221,6 +86,9 @@ class DashboardControls:
     rate: viser.GuiDropdownHandle[str]
     time: viser.GuiSliderHandle[float]
     exaggeration: viser.GuiSliderHandle[float]
+    pin: viser.GuiButtonHandle
+    clear_pin: viser.GuiButtonHandle
+    pin_info: viser.GuiMarkdownHandle
 
     def numeric(self) -> dict[str, viser.GuiSliderHandle[float] | viser.GuiNumberHandle[float]]:
         """Every parameter control, by parameter name (sliders and advanced)."""
@@ -236,7 +104,14 @@ class DashboardControls:
         ...,
     ]:
         """Every control whose change needs a recompute."""
-        return (*self.numeric().values(), self.strategy, self.road, self.seed)
+        return (*self.numeric().values(), *self.events.values(), self.strategy, self.road,
+                self.seed)  # fmt: skip
+
+    def follow_road(self) -> None:
+        """Show the number boxes of the chosen event road (and hide the others)."""
+        keys = EVENT_KINDS.get(ROAD_OPTIONS.get(self.road.value, ""), {})
+        for key, box in self.events.items():
+            box.visible = key in keys
 
     def follow_r_range(self) -> None:
         """Move the R_c slider's range (and value) inside the current R_min … R_max."""
@@ -292,6 +167,14 @@ def build_controls(gui: viser.GuiApi) -> DashboardControls:
             "road seed [–]", 0, min=0, max=1_000_000, step=1,
             hint="Seed of the random phases of the synthesised road (same seed, same road)",
         )  # fmt: skip
+        events = {
+            box.key: gui.add_number(
+                box.label, box.default(), min=box.lo, max=box.hi, step=box.step, visible=False,
+                hint="Of the event road chosen above (MODEL.md §3 c); the event starts this far "
+                "from the start of the road" if box.key == "start" else None,
+            )
+            for box in EVENT_BOXES
+        }  # fmt: skip
         upload = gui.add_upload_button(
             "Upload road CSV", icon=Icon.UPLOAD, mime_type=".csv,text/csv", hint=CSV_FORMAT_HINT
         )
@@ -311,6 +194,15 @@ def build_controls(gui: viser.GuiApi) -> DashboardControls:
             initial_value=DEFAULT_EXAGGERATION,
             hint="Every displacement (road, wheel, EMD, body) is drawn this many times larger",
         )  # fmt: skip
+    with gui.add_folder("Compare"):
+        pin = gui.add_button(
+            "Pin as reference", icon=Icon.PIN, color="teal",
+            hint="Keep this design (parameters, strategy, road, seed) and its results: every plot "
+            "then shows them as grey ghosts, the readout the differences, the 3D view a second "
+            "car",
+        )  # fmt: skip
+        clear_pin = gui.add_button("Clear pin", icon=Icon.PINNED_OFF, color="gray", disabled=True)
+        pin_info = gui.add_markdown("")
     advanced: dict[str, viser.GuiNumberHandle[float]] = {}
     with gui.add_folder("Advanced parameters", expand_by_default=False):
         for spec in ADVANCED:
@@ -336,10 +228,10 @@ def build_controls(gui: viser.GuiApi) -> DashboardControls:
     scenario_info = gui.add_markdown("")
     return DashboardControls(
         status=status, sliders=sliders, strategy=strategy, road=road, seed=seed,
-        upload=upload, road_info=road_info, advanced=advanced, reset=reset,
+        events=events, upload=upload, road_info=road_info, advanced=advanced, reset=reset,
         download=download, series_download=series_download,
         scenario_upload=scenario_upload, scenario_info=scenario_info, play=play, rate=rate,
-        time=time, exaggeration=exaggeration,
+        time=time, exaggeration=exaggeration, pin=pin, clear_pin=clear_pin, pin_info=pin_info,
     )  # fmt: skip
 
 
@@ -378,11 +270,25 @@ def read_scenario(controls: DashboardControls, profile: RoadProfile | None) -> S
     strategy = STRATEGY_OPTIONS.get(controls.strategy.value)
     if road is None or strategy is None:
         raise InputError("unknown road or strategy")
+    if road in EVENT_KINDS:
+        road = _event_spec(controls, road)
     try:
         params = SuspensionParams(**values)
         return dashboard_scenario(params, strategy, road, int(seed), profile)
     except ValueError as exc:  # SuspensionParams' and Scenario's messages
         raise InputError(str(exc)) from None
+
+
+def _event_spec(controls: DashboardControls, kind: str) -> str:
+    """The event road text of the boxes of ``kind`` (SI, e.g. ``bump:height=0.05,…``)."""
+    values = []
+    for box in EVENT_BOXES:
+        if box.key in EVENT_KINDS[kind]:
+            value = float(controls.events[box.key].value)
+            if not math.isfinite(value):
+                raise InputError(f"{box.label} must be a finite number")
+            values.append(f"{box.key}={value * box.to_si!r}")
+    return f"{kind}:{','.join(values)}"
 
 
 def check_control_ranges(params: SuspensionParams) -> None:
@@ -429,9 +335,23 @@ def set_controls(controls: DashboardControls, scenario: Scenario) -> None:
         If a value does not fit its control.
     """
     check_control_ranges(scenario.params)
-    road_label = label_of(ROAD_OPTIONS, scenario.road)
+    event = parse_event_road(scenario.road) if scenario.road_kind == "event" else None
+    road_label = label_of(ROAD_OPTIONS, event.kind if event else scenario.road)
     strategy_label = label_of(STRATEGY_OPTIONS, scenario.controller)
+    boxes = {box.key: box for box in EVENT_BOXES}
+    shown = {
+        key: round(value / boxes[key].to_si, 10) for key, value in (event.values if event else ())
+    }
+    for key, value in shown.items():
+        box = boxes[key]
+        if not box.lo <= value <= box.hi:
+            raise InputError(
+                f"{box.label} = {value:g} is out of range: allowed {box.lo:g} … {box.hi:g}"
+            )
     set_parameters(controls, scenario.params)
+    for key, value in shown.items():
+        set_value(controls.events[key], value)
     set_value(controls.strategy, strategy_label)
     set_value(controls.road, road_label)
     set_value(controls.seed, scenario.seed)
+    controls.follow_road()

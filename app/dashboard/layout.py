@@ -14,6 +14,7 @@ from viser import Icon
 
 from app.dashboard.about import about_markdown
 from app.dashboard.bode import BODE_LAYOUT
+from app.dashboard.energy import ENERGY_LAYOUT
 from app.dashboard.paper_tab import FIGURE_BUTTONS, PAPER_COMPUTING, paper_placeholder
 from app.dashboard.plot_style import placeholder
 from app.dashboard.psd import PSD_LAYOUT
@@ -30,6 +31,7 @@ class DashboardViews:
     bode: viser.GuiPlotlyHandle
     psd: viser.GuiPlotlyHandle
     voltage: viser.GuiPlotlyHandle
+    energy: viser.GuiPlotlyHandle
     metrics: viser.GuiMarkdownHandle
     paper_status: viser.GuiMarkdownHandle
     paper_buttons: viser.GuiButtonGroupHandle
@@ -70,6 +72,7 @@ def build_views(gui: viser.GuiApi, facts: ModelFacts | None) -> DashboardViews:
         psd = gui.add_plotly(placeholder(PSD_LAYOUT), aspect=0.9)
     with time_panel.add_tab("Time domain", icon=Icon.BOLT):
         voltage = gui.add_plotly(placeholder(VOLTAGE_LAYOUT), aspect=0.5)
+        energy = gui.add_plotly(placeholder(ENERGY_LAYOUT), aspect=0.42)
         metrics = gui.add_markdown("*computing…*")
     with time_panel.add_tab("Paper", icon=Icon.FILE_TEXT):
         paper_status = gui.add_markdown(PAPER_COMPUTING)
@@ -90,6 +93,7 @@ def build_views(gui: viser.GuiApi, facts: ModelFacts | None) -> DashboardViews:
         bode=bode,
         psd=psd,
         voltage=voltage,
+        energy=energy,
         metrics=metrics,
         paper_status=paper_status,
         paper_buttons=paper_buttons,

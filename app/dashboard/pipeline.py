@@ -327,6 +327,7 @@ def compute_time(
     scenario: Scenario,
     cache: TimeCache | None = None,
     is_current: Callable[[], bool] = lambda: True,
+    selected_only: bool = False,
 ) -> TimeOutputs | None:
     """Simulate the three strategies on the scenario's road (cached by the inputs they use).
 
@@ -338,6 +339,8 @@ def compute_time(
     is_current : callable, optional
         Returns False once newer inputs are waiting; the computation then stops early and
         returns None (its result would be stale).
+    selected_only : bool
+        Simulate the selected strategy only (``runs`` then holds it alone).
 
     Raises
     ------
@@ -348,7 +351,8 @@ def compute_time(
     runs: dict[str, ControllerRun] = {}
     keys: dict[str, Hashable] = {}
     # The selected strategy first: it drives the animation and the Welch plot.
-    order = (scenario.controller, *(n for n in CONTROLLER_NAMES if n != scenario.controller))
+    others = () if selected_only else tuple(n for n in CONTROLLER_NAMES if n != scenario.controller)
+    order = (scenario.controller, *others)
     for name in order:
         keys[name] = _run_key(scenario, name)
         run = cache.run(keys[name])
@@ -360,13 +364,13 @@ def compute_time(
             cache.put_run(keys[name], run)
         runs[name] = run
     return TimeOutputs(
-        runs={n: runs[n] for n in CONTROLLER_NAMES},
+        runs={n: runs[n] for n in CONTROLLER_NAMES if n in runs},
         selected=scenario.controller,
         duration_s=scenario.duration_s,
         speed_m_s=scenario.params.speed,
         road_label=scenario.road_profile().name,
         run_keys=keys,
-        key=(scenario.controller, *(keys[n] for n in CONTROLLER_NAMES)),
+        key=(scenario.controller, *(keys[n] for n in CONTROLLER_NAMES if n in keys)),
         road_key=_road_key(scenario),
     )
 

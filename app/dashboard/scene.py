@@ -14,7 +14,7 @@ springs, a colour and a scale), in one ``client.atomic()`` batch.
 from __future__ import annotations
 
 import math
-from typing import Literal, TypedDict
+from typing import Any, Literal, TypedDict
 
 import numpy as np
 import viser
@@ -53,122 +53,119 @@ class _Surface(TypedDict):
 _CHEAP_SURFACE: _Surface = {"cast_shadow": False, "receive_shadow": False, "material": "toon5"}
 
 
+def add_lights(scene: viser.SceneApi) -> None:
+    """The scene's lights, once per tab (cheap in software WebGL).
+
+    The default image-based environment map costs ~25 ms per frame in software WebGL; a
+    hemisphere light plus one directional light look nearly the same.
+    """
+    scene.configure_environment_map(None)
+    scene.configure_default_lights(enabled=False, cast_shadow=False)
+    scene.add_light_hemisphere(
+        "/hemisphere", sky_color=(255, 255, 255), ground_color=(120, 120, 130), intensity=1.6
+    )
+    scene.add_light_directional("/sun", intensity=2.0, position=(1.5, -3.0, 4.0))
+
+
 class QuarterCarScene:
-    """Scene nodes of one client's quarter car, and their per-frame update.
+    """Scene nodes of one quarter car (and its road) in a client's scene, and their update.
 
     Parameters
     ----------
     scene : viser.SceneApi
         The client's own scene (``client.scene``).
+    root : str
+        Scene path of this car (``"/car"``; ``"/pinned"`` for the pinned reference).
+    y_offset_m : float
+        Lateral place of the car and its road strip [m] (the pinned car sits beside).
+    opacity : float
+        1 for the car, below 1 for a translucent one.
+    title : str
+        Label over the body (empty for none).
     """
 
-    def __init__(self, scene: viser.SceneApi) -> None:
+    def __init__(
+        self,
+        scene: viser.SceneApi,
+        root: str = "/car",
+        y_offset_m: float = 0.0,
+        opacity: float = 1.0,
+        title: str = "",
+    ) -> None:
         self._scene = scene
+        self._root = root
         self._exaggeration = 1.0
         self._current_scale_a = 1.0
         self._power_scale_w = 1.0
         self._road_nodes: list[viser.MeshHandle] = []
         self._road_key: object = None
+        self._surface: dict[str, Any] = {**_CHEAP_SURFACE}
+        if opacity < 1.0:
+            self._surface["opacity"] = opacity
         s = scene
-        # Cheap lighting: the default image-based environment map costs ~25 ms per frame in
-        # software WebGL; a hemisphere light plus the default lights look nearly the same.
-        s.configure_environment_map(None)
-        s.configure_default_lights(enabled=False, cast_shadow=False)
-        s.add_light_hemisphere(
-            "/hemisphere", sky_color=(255, 255, 255), ground_color=(120, 120, 130), intensity=1.6
-        )
-        s.add_light_directional("/sun", intensity=2.0, position=(1.5, -3.0, 4.0))
-        self.road = s.add_frame("/car/road", show_axes=False)
-        self.wheel = s.add_frame("/car/wheel", show_axes=False, position=(0.0, 0.0, HUB_Z))
+        r = root
+        self.frame = s.add_frame(r, show_axes=False, position=(0.0, y_offset_m, 0.0))
+        self.road = s.add_frame(f"{r}/road", show_axes=False)
+        self.wheel = s.add_frame(f"{r}/wheel", show_axes=False, position=(0.0, 0.0, HUB_Z))
         q_wheel = (math.cos(math.pi / 4), math.sin(math.pi / 4), 0.0, 0.0)  # axis along y
-        s.add_cylinder(
-            "/car/wheel/tyre",
-            radius=WHEEL_RADIUS,
-            height=0.20,
-            color=(45, 45, 50),
-            opacity=0.45,
-            wxyz=q_wheel,
-            radial_segments=40,
-            **_CHEAP_SURFACE,
-        )
-        s.add_cylinder(
-            "/car/wheel/rim",
-            radius=0.15,
-            height=0.21,
-            color=(170, 170, 180),
-            wxyz=q_wheel,
-            **_CHEAP_SURFACE,
-        )
-        s.add_box(
-            "/car/wheel/hub_mass",
-            color=(230, 120, 30),
-            dimensions=(0.62, 0.16, 0.10),
-            position=(0.0, 0.0, HUB_TOP - 0.05),
-            **_CHEAP_SURFACE,
-        )
+        tyre = {**self._surface, "opacity": 0.45 * opacity}
+        s.add_cylinder(f"{r}/wheel/tyre", radius=WHEEL_RADIUS, height=0.20, color=(45, 45, 50),
+                       wxyz=q_wheel, radial_segments=40, **tyre)  # fmt: skip
+        s.add_cylinder(f"{r}/wheel/rim", radius=0.15, height=0.21, color=(170, 170, 180),
+                       wxyz=q_wheel, **self._surface)  # fmt: skip
+        s.add_box(f"{r}/wheel/hub_mass", color=(230, 120, 30), dimensions=(0.62, 0.16, 0.10),
+                  position=(0.0, 0.0, HUB_TOP - 0.05), **self._surface)  # fmt: skip
         seat = (SPRING_X, 0.0, HUB_TOP)
         self.tyre_spring = self._spring(
-            "/car/wheel/tyre_spring", helix_points(coils=5, radius=0.045, direction=-1.0),
+            f"{r}/wheel/tyre_spring", helix_points(coils=5, radius=0.045, direction=-1.0),
             color=(200, 90, 20), position=(0.0, -0.16, 0.0), rest_length=HUB_Z,
         )  # fmt: skip
         self.ks_spring = self._spring(
-            "/car/wheel/ks_spring", helix_points(coils=7, radius=0.07), color=(40, 150, 60),
+            f"{r}/wheel/ks_spring", helix_points(coils=7, radius=0.07), color=(40, 150, 60),
             position=seat, rest_length=BODY_Z - BODY_HALF_H - HUB_Z - HUB_TOP,
         )  # fmt: skip
         self.ka_spring = self._spring(
-            "/car/wheel/ka_spring", helix_points(coils=5, radius=0.045), color=(130, 60, 170),
+            f"{r}/wheel/ka_spring", helix_points(coils=5, radius=0.045), color=(130, 60, 170),
             position=(EMD_X, 0.0, HUB_TOP), rest_length=EMD_Z - EMD_HALF_H - HUB_Z - HUB_TOP,
         )  # fmt: skip
-        self.emd = s.add_frame("/car/emd", show_axes=False, position=(EMD_X, 0.0, EMD_Z))
-        s.add_box(
-            "/car/emd/mass",
-            color=(120, 80, 160),
-            dimensions=(0.14, 0.14, 2 * EMD_HALF_H),
-            **_CHEAP_SURFACE,
-        )
+        self.emd = s.add_frame(f"{r}/emd", show_axes=False, position=(EMD_X, 0.0, EMD_Z))
+        s.add_box(f"{r}/emd/mass", color=(120, 80, 160), dimensions=(0.14, 0.14, 2 * EMD_HALF_H),
+                  **self._surface)  # fmt: skip
         self.housing = s.add_cylinder(
-            "/car/emd/housing",
-            radius=0.05,
-            height=0.24,
-            color=current_color(0.0, 1.0),
-            position=(0.0, 0.0, EMD_HALF_H + 0.12),
-            **_CHEAP_SURFACE,
-        )
+            f"{r}/emd/housing", radius=0.05, height=0.24, color=current_color(0.0, 1.0),
+            position=(0.0, 0.0, EMD_HALF_H + 0.12), **self._surface,
+        )  # fmt: skip
         self.lamp = s.add_icosphere(
-            "/car/emd/lamp",
-            radius=0.035,
-            color=(255, 190, 0),
-            position=(0.0, -0.09, EMD_HALF_H + 0.12),
-            scale=0.2,
-            **_CHEAP_SURFACE,
-        )
-        self.body = s.add_frame("/car/body", show_axes=False, position=(0.0, 0.0, BODY_Z))
-        s.add_box(
-            "/car/body/shell",
-            color=(70, 120, 180),
-            dimensions=(1.0, 0.6, 2 * BODY_HALF_H),
-            **_CHEAP_SURFACE,
-        )
-        s.add_cylinder(
-            "/car/body/rod",
-            radius=0.016,
-            height=0.34,
-            color=(200, 200, 210),
-            position=(EMD_X, 0.0, -BODY_HALF_H - 0.17),
-            **_CHEAP_SURFACE,
-        )
-        for name, text, pos in (
-            ("/car/body/label", "sprung mass m_s", (-0.5, -0.32, BODY_HALF_H)),
-            ("/car/emd/label", "EMD: mass m_EMD + motor", (0.09, -0.08, 0.0)),
-            ("/car/wheel/label", "wheel m_u", (-0.32, -0.1, 0.0)),
-            ("/car/wheel/ks_label", "k_s", (SPRING_X - 0.09, -0.08, 0.35)),
-            ("/car/wheel/ka_label", "k_a", (EMD_X + 0.06, -0.05, 0.14)),
-            ("/car/wheel/kt_label", "k_t (tyre)", (0.06, -0.18, -0.2)),
-        ):
+            f"{r}/emd/lamp", radius=0.035, color=(255, 190, 0),
+            position=(0.0, -0.09, EMD_HALF_H + 0.12), scale=0.2, **self._surface,
+        )  # fmt: skip
+        self.body = s.add_frame(f"{r}/body", show_axes=False, position=(0.0, 0.0, BODY_Z))
+        s.add_box(f"{r}/body/shell", color=(70, 120, 180), dimensions=(1.0, 0.6, 2 * BODY_HALF_H),
+                  **self._surface)  # fmt: skip
+        s.add_cylinder(f"{r}/body/rod", radius=0.016, height=0.34, color=(200, 200, 210),
+                       position=(EMD_X, 0.0, -BODY_HALF_H - 0.17), **self._surface)  # fmt: skip
+        labels = [(f"{r}/body/title", title, (-0.5, 0.0, BODY_HALF_H + 0.12))] if title else []
+        if opacity >= 1.0:  # the translucent reference is not labelled part by part
+            labels += [
+                (f"{r}/body/label", "sprung mass m_s", (-0.5, -0.32, BODY_HALF_H)),
+                (f"{r}/emd/label", "EMD: mass m_EMD + motor", (0.09, -0.08, 0.0)),
+                (f"{r}/wheel/label", "wheel m_u", (-0.32, -0.1, 0.0)),
+                (f"{r}/wheel/ks_label", "k_s", (SPRING_X - 0.09, -0.08, 0.35)),
+                (f"{r}/wheel/ka_label", "k_a", (EMD_X + 0.06, -0.05, 0.14)),
+                (f"{r}/wheel/kt_label", "k_t (tyre)", (0.06, -0.18, -0.2)),
+            ]
+        for name, text, pos in labels:
             s.add_label(name, text, position=pos, font_screen_scale=0.8)
         self.readout = s.add_label(
-            "/car/emd/readout", "i = 0 A", position=(0.09, -0.08, 0.3), font_screen_scale=0.8
+            f"{r}/emd/readout", "i = 0 A", position=(0.09, -0.08, 0.3), font_screen_scale=0.8
         )
+
+    def remove(self) -> None:
+        """Take this car and its road out of the scene."""
+        for node in self._road_nodes:
+            node.remove()
+        self._road_nodes = []
+        self.frame.remove()
 
     def _spring(
         self,
@@ -181,7 +178,7 @@ class QuarterCarScene:
         verts, faces = helix_tube(centre, wire_radius=0.006, rest_length=rest_length)
         return self._scene.add_mesh_simple(
             name, verts, faces, color=color, position=position,
-            scale=(1.0, 1.0, rest_length), **_CHEAP_SURFACE,
+            scale=(1.0, 1.0, rest_length), **self._surface,
         )  # fmt: skip
 
     @property
@@ -203,7 +200,7 @@ class QuarterCarScene:
             s = self._scene
             self._road_nodes = [
                 s.add_mesh_simple(
-                    f"/car/road/{name}",
+                    f"{self._root}/road/{name}",
                     verts,
                     faces,
                     color=color,

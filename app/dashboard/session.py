@@ -1,17 +1,17 @@
-"""Per-browser state of the dashboard: one tab's controls, views, scene, worker and animator.
+"""Per-browser state of the dashboard: one tab's controls, views, worker, animator and pin.
 
 The data path runs one way: a control event → :func:`controls.read_scenario` (cheap, in the
 callback) → a :class:`model.scenario.Scenario` handed to the tab's :class:`RecomputeWorker`
-→ :mod:`pipeline` (model calls) → results → :meth:`ClientSession._show_results`, the one place
-the plots are sent. The worker never reads a GUI handle; the animator only calls
-:meth:`ClientSession._draw_frame`. What is on screen is tracked by the content keys of the
-results (:class:`ShownKeys`): a figure is sent only when its key changes.
+→ :mod:`pipeline` (model calls) → results → :class:`display.Display`, the one place the
+views are sent (only when their content keys change). The worker never reads a GUI handle;
+the animator only calls :meth:`display.Display.draw_frame`.
 
 The fast frequency-domain figures land first, the time-domain ones no sooner than
 :data:`ClientSession.FREQUENCY_FIRST_S` after them, so that the browser paints those first
 (arriving together, it would draw all of them in one task). Both are flushed at once instead
 of waiting for viser's 1/60 s message window. The animation is held from a control event
-until its plots are sent (see :mod:`app.dashboard.animator`). Both threads stop on disconnect.
+until its plots are sent (see :mod:`app.dashboard.animator`). After the plots, each strategy
+is rerun at half the step (the convergence caution). Both threads stop on disconnect.
 """
 
 from __future__ import annotations
@@ -21,15 +21,14 @@ import logging
 import math
 import threading
 import time
-from collections.abc import Callable, Hashable, Iterator
+from collections.abc import Callable, Iterator
 from typing import Any
 
 import viser
 from viser import Icon
 
-from app.dashboard.about import about_markdown
 from app.dashboard.animator import Animator
-from app.dashboard.bode import bode_figure
+from app.dashboard.comparison import Comparison
 from app.dashboard.controls import (
     RATE_OPTIONS,
     ROAD_OPTIONS,
@@ -41,6 +40,7 @@ from app.dashboard.controls import (
     set_parameters,
     set_value,
 )
+from app.dashboard.display import Display
 from app.dashboard.explore_tab import ExploreTab
 from app.dashboard.files import (
     SCENARIO_FILE_NAME,
@@ -50,21 +50,15 @@ from app.dashboard.files import (
     scenario_file,
     series_file,
 )
-from app.dashboard.geometry import frame_at
 from app.dashboard.layout import build_views, configure_page
 from app.dashboard.paper_tab import PaperTab
 from app.dashboard.pipeline import (
-    FrequencyOutputs,
     TimeCache,
     TimeOutputs,
     compute_frequency,
     compute_time,
     verify_time,
 )
-from app.dashboard.psd import psd_figure
-from app.dashboard.readout import metrics_markdown
-from app.dashboard.scene import QuarterCarScene
-from app.dashboard.voltage import voltage_figure
 from app.dashboard.worker import RecomputeWorker
 from app.paper.data import PaperData
 from model.facts import ModelFacts
@@ -72,7 +66,7 @@ from model.params import SuspensionParams
 from model.road_profile import RoadProfile, RoadProfileError
 from model.scenario import PROFILE_ROAD, Scenario, ScenarioError
 
-__all__ = ["ClientSession", "ShownKeys"]
+__all__ = ["ClientSession"]
 
 log = logging.getLogger("emd_lab.dashboard")
 
@@ -80,20 +74,6 @@ Request = Scenario | InputError
 """What the worker computes: a scenario, or why the controls give none (shown in order)."""
 
 _PROFILE_LABEL = label_of(ROAD_OPTIONS, PROFILE_ROAD)
-
-
-class ShownKeys:
-    """Content keys of what one tab shows, by element name."""
-
-    def __init__(self) -> None:
-        self._keys: dict[str, Hashable] = {}
-
-    def changed(self, name: str, key: Hashable) -> bool:
-        """Record ``key`` for ``name``; True if it differs from the one shown before."""
-        if name in self._keys and self._keys[name] == key:
-            return False
-        self._keys[name] = key
-        return True
 
 
 class ClientSession:
@@ -123,31 +103,25 @@ class ClientSession:
     ) -> None:
         self.client = client
         self.client_id = client.client_id
-        self._view_lock = threading.RLock()
         self._request_lock = threading.Lock()
         self._profile: RoadProfile | None = None
         self._cache = TimeCache()
-        self._freq: FrequencyOutputs | None = None
-        self._time: TimeOutputs | None = None
-        self._time_gen = 0
-        self._checks: dict[str, dict[str, float]] = {}  # of the runs in _checks_for
-        self._checks_for: TimeOutputs | None = None
-        self._shown = ShownKeys()
+        self._landed: Scenario | None = None  # the scenario of the time-domain result shown
         self._closed = False
         self._applying = threading.local()  # set while this thread sets many controls at once
         self.last_error: str | None = None
         self.timings_ms: dict[str, float] = {}
-        self._facts = facts
         client.camera.position = (1.05, -2.2, 1.1)
         client.camera.look_at = (0.0, 0.0, 0.6)
         configure_page(client.gui)
         self.controls = build_controls(client.gui)
         self.views = build_views(client.gui, facts())
-        self.scene = QuarterCarScene(client.scene)
+        self.display = Display(client, self.controls, self.views, facts)
+        self.compare = Comparison(self.display, self.controls, self._cache)
         self.worker: RecomputeWorker[Request] = RecomputeWorker(
             self._recompute, name=f"recompute-{self.client_id}"
         )
-        self.animator = Animator(self._draw_frame, name=f"animate-{self.client_id}")
+        self.animator = Animator(self.display.draw_frame, name=f"animate-{self.client_id}")
         self.animator.set_rate(RATE_OPTIONS[self.controls.rate.value])
         v = self.views
         self.paper_tab = PaperTab(
@@ -180,8 +154,16 @@ class ClientSession:
 
         for name, handle in c.numeric().items():
             handle.on_update(r_range if name in ("R_min", "R_max") else recompute)
-        for choice in (c.strategy, c.road, c.seed):
-            choice.on_update(recompute)
+
+        def road(_event: Any) -> None:
+            c.follow_road()
+            recompute(_event)
+
+        c.strategy.on_update(recompute)
+        c.seed.on_update(recompute)
+        for box in c.events.values():
+            box.on_update(recompute)
+        c.road.on_update(road)
         c.upload.on_upload(self._on_road_upload)
         c.reset.on_click(self._on_reset)
         c.download.on_click(self._on_download)
@@ -191,6 +173,8 @@ class ClientSession:
         c.rate.on_update(lambda _e: self.animator.set_rate(RATE_OPTIONS[c.rate.value]))
         c.time.on_update(self._on_scrub)
         c.exaggeration.on_update(self._on_exaggeration)
+        c.pin.on_click(self._on_pin)
+        c.clear_pin.on_click(self._on_clear_pin)
 
     def request_recompute(self) -> None:
         """Read the controls into a scenario and hand it to the worker; hold the animation
@@ -218,9 +202,22 @@ class ClientSession:
     def _on_exaggeration(self, _event: Any) -> None:
         value = float(self.controls.exaggeration.value)
         if math.isfinite(value) and 1.0 <= value <= 50.0:
-            with self._view_lock:
-                self.scene.set_exaggeration(value)
+            self.display.set_exaggeration(value)
             self.animator.redraw()
+
+    def _on_pin(self, _event: Any) -> None:
+        """Pin the design on screen as the reference; the next result shows the comparison."""
+        with self.display.lock:
+            landed = self._landed
+        message = self.compare.pin(landed)
+        if message:
+            self._show_error(message, notify=True)
+        else:
+            self.request_recompute()
+
+    def _on_clear_pin(self, _event: Any) -> None:
+        self.compare.clear()
+        self.request_recompute()
 
     @contextlib.contextmanager
     def _setting_controls(self) -> Iterator[None]:
@@ -280,8 +277,8 @@ class ClientSession:
 
     def _on_series_download(self, _event: Any) -> None:
         """Send the animated strategy's time series (the run on screen) as CSV."""
-        with self._view_lock:
-            result = self._time
+        with self.display.lock:
+            result = self.display.time
         if result is None:
             self._show_error("no time-domain result yet: wait for “up to date”", notify=True)
             return
@@ -345,9 +342,7 @@ class ClientSession:
             self._show_error(f"the frequency-domain model failed: {exc}", gen)
             return None
         t1 = time.perf_counter()
-        with self._view_lock:
-            self._freq = freq
-            self._show_results(gen, time_domain=False)
+        self.display.show_frequency(gen, freq)
         self.client.flush()  # send now, not at the end of viser's 1/60 s message window
         sent = time.monotonic()
         self.timings_ms["frequency"] = 1e3 * (t1 - t0)
@@ -356,6 +351,7 @@ class ClientSession:
         t2 = time.perf_counter()
         try:
             result = compute_time(scenario, self._cache, is_current)
+            pin = self.compare.on_road_of(scenario, is_current) if result is not None else None
         except (ValueError, ArithmeticError) as exc:
             self._show_error(f"the time-domain simulation failed: {exc}", gen, time_only=True)
             return None
@@ -365,9 +361,9 @@ class ClientSession:
         gap = self.FREQUENCY_FIRST_S - (time.monotonic() - sent)
         if gap > 0 and not self.worker.wait_newer(gen, gap):
             return None
-        with self._view_lock:
-            self._time = result
-            self._show_results(gen, time_domain=True)
+        with self.display.lock:
+            self._landed = scenario
+            self.display.show_time(gen, result, pin)
         self.animator.redraw()
         self.client.flush()
         self.timings_ms["time"] = 1e3 * (t3 - t2)
@@ -385,66 +381,8 @@ class ClientSession:
             return
         if checks is None or not is_current():
             return
-        with self._view_lock:
-            if self._time is result:
-                self._checks, self._checks_for = checks, result
-                self._show_results(gen, time_domain=True)
+        self.display.show_checks(gen, result, checks)
         self.client.flush()
-
-    def _show_results(self, gen: int, time_domain: bool) -> None:
-        """Send every view whose content key changed: the one place the plots are sent.
-
-        ``time_domain``: a new time-domain result landed (else only the frequency domain); its
-        E(t) goes first, the plot the browser should draw first. Call with the view lock held.
-        """
-        freq, result = self._freq, self._time
-        v = self.views
-        if time_domain and result is not None and self._shown.changed("run", result.key):
-            self._time_gen = gen
-            exaggeration = float(self.controls.exaggeration.value)
-            self.scene.set_run(result.run, result.speed_m_s, exaggeration, result.road_key)
-            if abs(self.controls.time.max - result.duration_s) > 1e-9:
-                self.controls.time.max = result.duration_s
-            self._show_voltage(min(self.animator.time_s, result.duration_s))
-        psd_key = (freq.psd_key if freq else None, result.key if result else None)
-        if self._shown.changed("psd", psd_key):
-            v.psd.figure = psd_figure(freq, result, gen)
-        estimate_key = result.run_keys[result.selected] if result is not None else None
-        if freq is not None and self._shown.changed("bode", (freq.bode_key, estimate_key)):
-            v.bode.figure = bode_figure(freq, result, gen)
-        if not time_domain or result is None:
-            return
-        facts = self._facts()
-        checks = self._checks if self._checks_for is result else None
-        markdown = metrics_markdown(freq, result, facts, checks=checks)
-        if self._shown.changed("metrics", markdown):
-            v.metrics.content = markdown
-        if facts is not None and self._shown.changed("about", True):
-            v.about.content = about_markdown(facts)
-
-    def _show_voltage(self, cursor_s: float) -> None:
-        """Send E(t) with its cursor at ``cursor_s`` [s] if either changed (view lock held)."""
-        result = self._time
-        if result is not None and self._shown.changed("voltage", (result.key, round(cursor_s, 2))):
-            self.views.voltage.figure = voltage_figure(result, cursor_s, self._time_gen)
-
-    def _draw_frame(self, time_s: float, readout: bool, follow: bool) -> float | None:
-        """Draw the animation at ``time_s`` [s] (wrapped into the run); returns the time used.
-
-        The animator's callback. ``follow`` also moves the time slider and the E(t) cursor.
-        """
-        with self._view_lock:
-            result = self._time
-            if result is None or self._closed:
-                return None
-            t = time_s % result.duration_s if result.duration_s > 0 else 0.0
-            frame = frame_at(result.run, result.speed_m_s, t)
-            with self.client.atomic():
-                self.scene.show(frame, readout=readout)
-            if follow:
-                set_value(self.controls.time, round(t, 2))
-                self._show_voltage(t)
-            return t
 
     # ------------------------------------------------------------------------ messages
     def _show_error(
@@ -452,9 +390,9 @@ class ClientSession:
     ) -> None:
         self.last_error = message
         kept = ""
-        if time_only and self._time is not None:
+        if time_only and self.display.time is not None:
             kept = " The time-domain plots keep the last valid result."
-        elif self._time or self._freq:
+        elif self.display.time or self.display.freq:
             kept = " The plots keep the last valid state."
         stamp = "" if gen is None else f" (update {gen})"
         self.controls.status.content = f"**⚠ {message}**{kept}{stamp}"
@@ -481,6 +419,4 @@ class ClientSession:
         self.worker.stop()
         self.animator.stop()
         self._cache.clear()
-        with self._view_lock:
-            self._time = None
-            self._freq = None
+        self.display.clear()

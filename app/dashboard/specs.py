@@ -1,0 +1,229 @@
+"""The dashboard's control specifications: every slider and number box with its label, unit,
+range and step (display units), the dropdowns' options, and the R_c rule.
+
+Units are on every label; :class:`ControlSpec` converts between display units and SI.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, TypeVar
+
+from app.dashboard.pipeline import ANIMATION_RATE_HZ
+from model.controllers import CONTROLLER_LABELS, CONTROLLER_NAMES
+from model.event_roads import EVENT_KINDS
+from model.params import PARAM_DESCRIPTIONS, SuspensionParams
+from model.road import ISO_CLASSES, ROAD_NAMES
+from model.scenario import PROFILE_ROAD
+from model.timeseries import OUT_COLUMNS
+
+__all__ = [
+    "InputError",
+    "set_value",
+    "ControlSpec",
+    "SLIDERS",
+    "ADVANCED",
+    "EventBox",
+    "EVENT_BOXES",
+    "STRATEGY_OPTIONS",
+    "ROAD_OPTIONS",
+    "RATE_OPTIONS",
+    "label_of",
+    "r_c_range",
+]
+
+_PAPER = SuspensionParams()
+T = TypeVar("T")
+
+
+class InputError(ValueError):
+    """A control holds a value the model cannot use; the message is shown in the page."""
+
+
+def set_value(handle: Any, value: T) -> None:
+    """``handle.value = value`` for a viser input handle.
+
+    viser defines the ``value`` setter apart from its getter, which mypy then takes for a
+    read-only property; this is the one place that assignment is made.
+    """
+    handle.value = value
+
+
+@dataclass(frozen=True)
+class ControlSpec:
+    """One numeric control: label with unit, range and step in display units.
+
+    Attributes
+    ----------
+    name : str
+        Parameter name in :class:`SuspensionParams`.
+    label : str
+        Label with its unit, e.g. ``"L_i [mH]"``.
+    to_si : float
+        SI value = display value × ``to_si``.
+    lo, hi, step : float
+        Allowed range and step (display units).
+    hint : str
+        Tooltip.
+    """
+
+    name: str
+    label: str
+    to_si: float
+    lo: float
+    hi: float
+    step: float
+    hint: str
+
+    def shown(self, params: SuspensionParams) -> float:
+        """This control's value for ``params`` (display units)."""
+        return round(getattr(params, self.name) / self.to_si, 10)
+
+    @property
+    def default(self) -> float:
+        """The paper's value in display units."""
+        return self.shown(_PAPER)
+
+    def check(self, value: float) -> float:
+        """Return ``value`` in SI units.
+
+        Raises
+        ------
+        InputError
+            If ``value`` is not finite or outside [lo, hi] (the message names the range).
+        """
+        v = float(value)
+        tol = 1e-9 * max(abs(self.lo), abs(self.hi), 1.0)
+        if not math.isfinite(v) or v < self.lo - tol or v > self.hi + tol:
+            raise InputError(
+                f"{self.label} = {value:g} is out of range: allowed {self.lo:g} … {self.hi:g}"
+            )
+        return v * self.to_si
+
+
+SLIDERS: tuple[ControlSpec, ...] = (
+    ControlSpec("R", "R [Ω]", 1.0, 0.5, 30.0, 0.1, "Circuit resistance of the passive EMD "
+                "(PEMSS); damping ≈ Φ²/R, so a larger R damps less"),
+    ControlSpec("Li", "L_i [mH]", 1e-3, 0.5, 50.0, 0.1, "Coil inductance of the EMD motor"),
+    ControlSpec("ka", "k_a [kN/m]", 1e3, 20.0, 2000.0, 10.0,
+                "Spring in series with the EMD (modified model of Section 3)"),
+    ControlSpec("alpha", "α [–]", 1.0, 0.0, 1.0, 0.01,
+                "Skyhook/groundhook ratio of the SAEMSS-A on-off hybrid law (0 = groundhook)"),
+    ControlSpec("R_c", "R_c [Ω]", 1.0, _PAPER.R_min, _PAPER.R_max, 0.01,
+                "Constant of the SAEMSS-B continuous skyhook law, R_min < R_c < R_max"),
+    ControlSpec("speed", "speed [km/h]", 1.0 / 3.6, 10.0, 150.0, 1.0, "Vehicle speed"),
+)  # fmt: skip
+"""The six main sliders (issue 4 §2)."""
+
+ADVANCED: tuple[ControlSpec, ...] = (
+    ControlSpec("ms", "m_s [kg]", 1.0, 50.0, 2000.0, 1.0, PARAM_DESCRIPTIONS["ms"]),
+    ControlSpec("mu", "m_u [kg]", 1.0, 5.0, 300.0, 1.0, PARAM_DESCRIPTIONS["mu"]),
+    ControlSpec("ks", "k_s [kN/m]", 1e3, 1.0, 500.0, 0.001, PARAM_DESCRIPTIONS["ks"]),
+    ControlSpec("kt", "k_t [kN/m]", 1e3, 10.0, 5000.0, 0.001, PARAM_DESCRIPTIONS["kt"]),
+    ControlSpec("phi", "Φ [N/A]", 1.0, 1.0, 500.0, 0.1, PARAM_DESCRIPTIONS["phi"]),
+    ControlSpec("Ie", "I_e [kg]", 1.0, 0.1, 500.0, 0.1, PARAM_DESCRIPTIONS["Ie"]),
+    ControlSpec("ce", "c_e [N·s/m]", 1.0, 0.0, 5000.0, 1.0, PARAM_DESCRIPTIONS["ce"]),
+    ControlSpec("m_emd", "m_EMD [kg]", 1.0, 0.5, 200.0, 0.1, PARAM_DESCRIPTIONS["m_emd"]),
+    ControlSpec("c_cap", "c_cap [F]", 1.0, 0.01, 1000.0, 0.01, PARAM_DESCRIPTIONS["c_cap"]),
+    ControlSpec("R_min", "R_min [Ω]", 1.0, 0.05, 50.0, 0.01, PARAM_DESCRIPTIONS["R_min"]),
+    ControlSpec("R_max", "R_max [Ω]", 1.0, 0.1, 100.0, 0.01, PARAM_DESCRIPTIONS["R_max"]),
+)
+"""Every other parameter of MODEL.md §1 (the "advanced" folder)."""
+
+STRATEGY_OPTIONS: dict[str, str] = {CONTROLLER_LABELS[n]: n for n in CONTROLLER_NAMES}
+"""Dropdown label → controller name."""
+
+ROAD_OPTIONS: dict[str, str] = {
+    "smooth highway (paper)": ROAD_NAMES[0],
+    **{f"ISO 8608 class {c}": c for c in ISO_CLASSES},
+    "bump (half-cosine)": "bump",
+    "pothole (half-cosine)": "pothole",
+    "step": "step",
+    "sine wave": "sine",
+    "uploaded CSV": PROFILE_ROAD,
+}
+"""Dropdown label → road name of the scenario (an event road's kind, its values in boxes)."""
+
+
+@dataclass(frozen=True)
+class EventBox:
+    """A number box of the event roads (MODEL.md §3 (c)).
+
+    Attributes
+    ----------
+    key : str
+        Key of the event road text (``height``, ``length``, …).
+    label : str
+        Label with its unit.
+    to_si : float
+        SI value = display value × ``to_si``.
+    lo, hi, step : float
+        Range and step (display units).
+    """
+
+    key: str
+    label: str
+    to_si: float
+    lo: float
+    hi: float
+    step: float
+
+    def default(self) -> float:
+        """The default of MODEL.md (display units)."""
+        value = next(v[self.key] for v in EVENT_KINDS.values() if self.key in v)
+        return round(value / self.to_si, 10)
+
+
+EVENT_BOXES: tuple[EventBox, ...] = (
+    EventBox("height", "event height [mm]", 1e-3, 1.0, 1000.0, 1.0),
+    EventBox("length", "event length [m]", 1.0, 0.01, 100.0, 0.01),
+    EventBox("amplitude", "sine amplitude [mm]", 1e-3, 1.0, 1000.0, 1.0),
+    EventBox("wavelength", "sine wavelength [m]", 1.0, 0.01, 1000.0, 0.1),
+    EventBox("start", "event start [m]", 1.0, 0.0, 1000.0, 0.1),
+)
+"""The boxes of every event road; each kind shows those of its keys."""
+
+RATE_OPTIONS: dict[str, float] = {"0.05×": 0.05, "0.1×": 0.1, "0.25×": 0.25, "0.5×": 0.5,
+                                  "1× (real time)": 1.0}  # fmt: skip
+DEFAULT_RATE = "0.25×"
+DEFAULT_EXAGGERATION = 5.0
+CSV_FORMAT_HINT = (
+    "CSV with header `distance_m,elevation_m` (profile along the road, passed at the chosen "
+    "speed) or `time_s,elevation_m` (elevation met by the tyre over time), one row per sample."
+)
+SCENARIO_HINT = (
+    "A scenario JSON downloaded from this page (or written for `emd-lab sim --scenario`): "
+    "sets every parameter, the strategy, the road and its seed; a stored road profile loads "
+    "like an uploaded CSV."
+)
+SERIES_HINT = (
+    f"Time series of the animated strategy, columns {', '.join(OUT_COLUMNS)} — at the run's "
+    f"stored resolution, {ANIMATION_RATE_HZ:g} Hz (every n-th integration step, plus the final "
+    "one); `emd-lab sim --scenario FILE --out series.csv` writes every step"
+)
+
+
+def label_of(options: dict[str, str], key: str) -> str:
+    """The dropdown label of ``key`` in ``options`` (label → key).
+
+    Raises
+    ------
+    InputError
+        If no option has that key.
+    """
+    for label, value in options.items():
+        if value == key:
+            return label
+    raise InputError(f"{key!r} is not one of {', '.join(options.values())}")
+
+
+def r_c_range(r_min: float, r_max: float) -> tuple[float, float]:
+    """Allowed R_c [Ω]: strictly inside (R_min, R_max), on the R_c slider's 0.01 Ω grid.
+
+    The one place of the rule R_min < R_c < R_max in the dashboard: the slider's range follows
+    it, and a scenario whose R_c is outside it does not fit the controls.
+    """
+    lo = math.floor(r_min * 100.0 + 1.0 + 1e-9) / 100.0
+    hi = math.ceil(r_max * 100.0 - 1.0 - 1e-9) / 100.0
+    return lo, max(hi, lo)
