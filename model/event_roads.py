@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from model.numbers import finite_float
 from model.road_profile import RoadProfile
 
 __all__ = [
@@ -92,16 +93,6 @@ def is_event_road(text: str) -> bool:
     return text.split(":", 1)[0].strip().lower() in EVENT_KINDS
 
 
-def _number(kind: str, key: str, text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise EventRoadError(f"{kind}: {key}={text!r} is not a number") from None
-    if not math.isfinite(value):
-        raise EventRoadError(f"{kind}: {key}={text!r} must be finite")
-    return value
-
-
 def _check(kind: str, key: str, value: float) -> None:
     if key in ("height", "amplitude") and not 0.0 < value <= MAX_HEIGHT_M:
         raise EventRoadError(
@@ -144,7 +135,7 @@ def parse_event_road(text: str) -> EventRoad:
         if key in given:
             raise EventRoadError(f"{kind}: {key} given twice")
         given.add(key)
-        values[key] = _number(kind, key, number)
+        values[key] = finite_float(number, f"{kind}: {key}", EventRoadError)
     for key, value in values.items():
         _check(kind, key, value)
     return EventRoad(kind, tuple(values.items()))

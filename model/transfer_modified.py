@@ -192,20 +192,8 @@ def modified_response_evaluator(
     R: ArrayLike | None = None,
     Li: ArrayLike | None = None,
 ) -> ResponseEvaluator:
-    """H1–H3 of the modified model as a function of s, from the factored closed form.
-
-    Parameters
-    ----------
-    params : SuspensionParams
-        Model parameters.
-    R, Li : array_like, optional
-        Sweep values of R [Ω] and L_i [H]; their broadcast shape leads every result.
-
-    Returns
-    -------
-    callable
-        ``s`` [rad/s] of shape (m,) or (..., m) → (H1 [1/s²], H2 [-], H3 [-]), each (..., m).
-    """
+    """H1–H3 of the modified model as a function of s, from the factored closed form; the
+    arguments as in :func:`model.transfer.response_evaluator`."""
     p = params
     r, li, p1, p2, p3 = (np.asarray(v)[..., np.newaxis] for v in _circuit_terms(p, R, Li))
     g0, g1, g2, f0, f1 = _mass_spring_terms(p)
@@ -234,19 +222,6 @@ def modified_frequency_response(
     R: ArrayLike | None = None,
     Li: ArrayLike | None = None,
 ) -> FrequencyResponse:
-    """H1–H3 of the modified model at s = j 2π f (vectorised numpy, MODEL.md §2b).
-
-    Parameters
-    ----------
-    params : SuspensionParams
-        Model parameters.
-    freq_hz : array_like
-        Frequencies f [Hz], 1-D, finite and > 0.
-    R, Li : array_like, optional
-        Sweep values of R [Ω] and L_i [H]; the result gains their broadcast shape as leading axes.
-
-    Returns
-    -------
-    FrequencyResponse
-    """
+    """H1–H3 of the modified model at s = j 2π f (MODEL.md §2b): the arguments and the
+    result as in :func:`model.transfer.frequency_response`."""
     return FrequencyResponse.evaluate(freq_hz, modified_response_evaluator(params, R=R, Li=Li))

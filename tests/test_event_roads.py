@@ -69,7 +69,7 @@ def test_defaults_and_text_round_trip() -> None:
 @pytest.mark.parametrize(
     ("text", "needle"),
     [
-        ("bump:height=abc", "height='abc' is not a number"),
+        ("bump:height=abc", "bump: height: 'abc' is not a number"),
         ("bump:length=-1", "length = -1 m is out of range"),
         ("bump:foo=1", "'foo=1' is not KEY=VALUE"),
         ("bump:height", "'height' is not KEY=VALUE"),

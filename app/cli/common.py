@@ -8,10 +8,10 @@ with status 2, never a traceback.
 from __future__ import annotations
 
 import argparse
-import math
 from collections.abc import Callable, Sequence
 from typing import Any, NoReturn
 
+from model.numbers import finite_float
 from model.params import PARAM_UNITS, SuspensionParams
 from model.scenario import Scenario, ScenarioError, load_scenario
 
@@ -42,16 +42,6 @@ class Parser(argparse.ArgumentParser):
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see --help)\n")
 
 
-def _finite_float(text: str, what: str, error: type[Exception], name_it: bool) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise error(f"{what + ': ' if name_it else ''}{text!r} is not a number") from None
-    if not math.isfinite(value):
-        raise error(f"{what} must be finite, got {text!r}")
-    return value
-
-
 def parse_float(text: str, what: str) -> float:
     """``text`` as a finite float.
 
@@ -60,14 +50,14 @@ def parse_float(text: str, what: str) -> float:
     UsageError
         If ``text`` is not a number or not finite; the message names ``what``.
     """
-    return _finite_float(text, what, UsageError, name_it=True)
+    return finite_float(text, what, UsageError)
 
 
 def float_arg(what: str) -> Callable[[str], float]:
     """An argparse ``type=`` converter: a finite float, else argparse's exit-2 error."""
 
     def convert(text: str) -> float:
-        return _finite_float(text, what, argparse.ArgumentTypeError, name_it=False)
+        return finite_float(text, what, argparse.ArgumentTypeError, name_it=False)
 
     return convert
 

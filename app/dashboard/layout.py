@@ -89,18 +89,7 @@ def build_views(gui: viser.GuiApi, facts: ModelFacts | None) -> DashboardViews:
     explore = time_panel.add_tab("Explore", icon=Icon.CHART_DOTS)  # filled by the session
     with time_panel.add_tab("About the model", icon=Icon.INFO_CIRCLE):
         about = gui.add_markdown(about_markdown(facts))
-    return DashboardViews(
-        bode=bode,
-        psd=psd,
-        voltage=voltage,
-        energy=energy,
-        metrics=metrics,
-        paper_status=paper_status,
-        paper_buttons=paper_buttons,
-        paper_note=paper_note,
-        paper_plot=paper_plot,
-        paper_claims=paper_claims,
-        about=about,
-        explore=explore,
-        panels=(freq_panel, time_panel),
-    )
+    return DashboardViews(  # in the order of the fields
+        bode, psd, voltage, energy, metrics, paper_status, paper_buttons, paper_note, paper_plot,
+        paper_claims, about, explore, (freq_panel, time_panel),
+    )  # fmt: skip
