@@ -66,7 +66,7 @@ _N_COEF = 6  # exp(z/2), exp(z), h/2·φ1(z/2), and the three ETDRK4 weights of 
 _CACHE = 6  # full-step coefficient sets kept (one per resistance value met)
 # Where R follows the state, R_lin (the exactly integrated part) is renewed when R drifts
 # more than this fraction away from it; the rest, (R − R_lin) i / L_i, is explicit.
-_R_LIN_DRIFT = 0.02
+_R_LIN_DRIFT = 0.1
 _TAU_MIN = 1e-6  # sub-steps shorter than this fraction of h are not taken
 # x = (ż_s, ż_EMD, ż_u, i, E): the variables the switching functions depend on.
 N_SWITCH_VARS = 5
@@ -578,9 +578,8 @@ def run(
         if smooth:  # renew the exactly integrated part of R where R has drifted from it
             r_now = _state_resistance(w, iy, law)
             if abs(r_now - held[3]) > _R_LIN_DRIFT * held[3]:
+                w[ik, 6] += (r_now - held[3]) * w[iy, 6] * inv_li  # the explicit share of R i
                 held = (q, r, smooth, r_now)
-                _derivatives(w, iy, zg_start, held, law, c, ik)
-                fresh = True
         for j in range(N_STATE):
             out[j, n] = w[iy, j]
         out[_ACC, n] = w[ik, 3]
@@ -619,7 +618,8 @@ def run(
             switching_values(kind, law, phi, sv, sw[2], gv, sw[2])
             switching_values(kind, law, phi, sv, sw[3], gv, sw[3])
             stiff = rate * hs > 1.0
-            if events >= max_events and code1 != code and code % 3 != 1 and not held_off:
+            chattering = events > 0 and events >= max_events
+            if chattering and code1 != code and code % 3 != 1 and not held_off:
                 # Chattering between regeneration and dissipation (E sliding along Φ|ż_sE|):
                 # hold dissipation to the step's end, so that E does not overshoot Φ|ż_sE|.
                 held_off = True

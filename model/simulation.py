@@ -27,7 +27,7 @@ RK4 (Cox & Matthews 2002) on a fixed output grid t = k·h, restarted at every sw
   of R_c ż_s/ż_su at R_min, R_max; ż_sE, Φ ż_sE ∓ E and i) is found on the step's cubic Hermite
   interpolant, the step is retaken up to that instant and continued from there in the new
   state. Between the skyhook law's clips R = R_c ż_s/ż_su is evaluated at every stage (the
-  exactly integrated part uses R at the step start, renewed when R drifts 2 % from it), so the
+  exactly integrated part uses R at the step start, renewed when R drifts 10 % from it), so the
   right-hand side is smooth inside every (sub-)step. After ``MAX_SWITCHES_PER_STEP`` switches in
   one step (sliding along a switching surface) the state is held to the step's end. E is never
   allowed to fall (the rectifier never discharges the capacitor);

@@ -1,0 +1,387 @@
+"""Switches located inside the integration step (model/sim_kernel.py; issue 11).
+
+* The compiled discrete state (branch of the resistance law, circuit mode) agrees with the laws
+  of model/controllers.py and the circuit rule v2; every boundary between two discrete states
+  is a zero of one of the switching functions.
+* :func:`model.sim_kernel.locate_switch` on interpolants with known zeros, also a dip across
+  zero and back inside the step.
+* Accuracy matrix: roads (ISO C at 10, 20, 30 m/s × 3 seeds, a bump, a pothole, a washboard)
+  × parameter sets × controllers — every metric at the default step within 0.5 % of a
+  converged reference: the same code at h/16, where it agrees with h/32 to 0.05 % (where not,
+  the case is skipped: the reason names the metric).
+* Agreement with the independent solve_ivp reference (tests/sim_reference.py, its switches
+  located as events) on 1 s records for the same parameter sets.
+* The on-off hybrid road of the notes, MST 2.4 % off with switches held to the step; the
+  closed loop the notes found not to converge; sliding along E = Φ|ż_sE| with a tiny
+  capacitor; any step in [1e-5, 1e-3] s.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from model.controllers import (
+    CONTROLLER_NAMES,
+    HYBRID,
+    PASSIVE,
+    SKYHOOK,
+    controller_from_name,
+    controller_resistance,
+)
+from model.params import SuspensionParams
+from model.road import road_spectrum
+from model.road_profile import RoadProfile, iso_profile_for_run
+from model.sim_kernel import (
+    circuit_mode,
+    decode_state,
+    discrete_state,
+    locate_switch,
+    n_switching_functions,
+    switching_values,
+)
+from model.sim_metrics import SimulationMetrics, simulation_metrics
+from model.simulation import default_time_step, integrate, simulate
+from tests.sim_reference import reference_simulate, relative_error
+
+PHI = SuspensionParams().phi
+
+# ---------------------------------------------------------------------------------------------
+# The discrete state and the switching functions
+
+# kind → law constants (Controller.coeff_array): passive (R,); hybrid (α, R_min, R_max);
+# skyhook (R_c, R_min, R_max).
+LAWS = [
+    (PASSIVE, (4.0, 0.0, 0.0)),
+    *[(HYBRID, (alpha, 0.9, 7.0)) for alpha in (0.0, 0.35, 0.5, 1.0)],
+    (SKYHOOK, (2.2, 0.9, 7.0)),
+]
+LAW_IDS = ["passive", "hybrid-0", "hybrid-0.35", "hybrid-0.5", "hybrid-1", "skyhook"]
+
+
+def _states(n: int, seed: int) -> np.ndarray:
+    """Random (ż_s, ż_EMD, ż_u, i, E), with exact zeros and equal velocities mixed in."""
+    rng = np.random.default_rng(seed)
+    x = rng.normal(size=(n, 5)) * [0.3, 0.3, 0.3, 5.0, 1.0]
+    x[:, 4] = np.abs(x[:, 4]) * 10.0
+    x[::7, 0] = 0.0
+    x[1::7, 2] = x[1::7, 0]  # ż_su = 0
+    x[2::7, 1] = x[2::7, 0]  # ż_sE = 0
+    x[3::7, 3] = 0.0
+    x[4::7, 4] = 0.0
+    return x
+
+
+@pytest.mark.parametrize(("kind", "law"), LAWS, ids=LAW_IDS)
+def test_discrete_state_is_the_law_and_the_circuit_rule(kind: int, law: tuple) -> None:
+    """decode(code) gives R of model.controllers and q = m·sgn(ż_sE) of the rule v2."""
+    coeffs = np.array(law)
+    for vs, ve, vu, i, e in _states(2000, seed=kind):
+        code, mode = discrete_state(kind, law, PHI, vs, ve, vu, i, e)
+        q, r, smooth = decode_state(kind, law, code)
+        want_r = controller_resistance(kind, coeffs, vs, vu)
+        if smooth:  # the skyhook law between its clips: R follows the state
+            assert kind == SKYHOOK
+            r = law[0] * vs / (vs - vu)
+            assert law[1] < r < law[2]
+        assert r == want_r
+        m, sgn = circuit_mode(vs - ve, i, e, PHI)
+        assert mode == m
+        # regeneration (Φ|v| ≥ E and i·sgn v ≥ 0) — an independent restatement
+        assert m == float(PHI * abs(vs - ve) >= e and i * np.sign(vs - ve) >= 0)
+        assert q == m * sgn
+
+
+def _switching(kind: int, law: tuple, x: np.ndarray) -> np.ndarray:
+    sv = np.ascontiguousarray(x, dtype=float).reshape(1, 5)
+    gv = np.zeros((1, n_switching_functions(kind, law)))
+    switching_values(kind, law, PHI, sv, 0, gv, 0)
+    return gv[0]
+
+
+@pytest.mark.parametrize(("kind", "law"), LAWS, ids=LAW_IDS)
+def test_every_boundary_of_the_discrete_state_is_a_switching_zero(kind: int, law: tuple) -> None:
+    """Between two states of different codes some switching function changes sign.
+
+    The functions are linear in x, so along the segment between the two states a sign change
+    shows at its ends. The pairs are close: most differ in one condition only.
+    """
+    rng = np.random.default_rng(kind + 10)
+    x0 = _states(3000, seed=kind + 20)
+    x1 = x0 + rng.normal(size=x0.shape) * [0.02, 0.02, 0.02, 0.3, 0.1]
+    differing = 0
+    for a, b in zip(x0, x1, strict=True):
+        if discrete_state(kind, law, PHI, *a)[0] == discrete_state(kind, law, PHI, *b)[0]:
+            continue
+        differing += 1
+        ga, gb = _switching(kind, law, a), _switching(kind, law, b)
+        assert np.any(ga * gb <= 0.0), (a, b)
+    assert differing > 100  # the test is not vacuous
+
+
+def _segment(x0: list[float], x1: list[float], hs: float, bend: list[float] | None = None):
+    """Rows (x0, ẋ0, x1, ẋ1) of a path x(θ) = x0 + θ (x1 − x0) + bend θ (θ − 1) over hs."""
+    a, b = np.array(x0), np.array(x1)
+    k = np.zeros(5) if bend is None else np.array(bend)
+    sv = np.zeros((5, 5))
+    sv[0], sv[2] = a, b
+    sv[1] = (b - a - k) / hs  # dx/dθ at θ = 0, 1 (the Hermite cubic is this quadratic)
+    sv[3] = (b - a + k) / hs
+    return sv
+
+
+def _locate(kind: int, law: tuple, sv: np.ndarray, hs: float, stiff: bool = False):
+    gv = np.zeros((4, n_switching_functions(kind, law)))
+    for row in range(4):
+        switching_values(kind, law, PHI, sv, row, gv, row)
+    code0 = discrete_state(kind, law, PHI, *sv[0])[0]
+    return locate_switch(hs, sv, gv, (0, 1, 2, 3), kind, law, PHI, code0, 4, stiff), code0
+
+
+GROUNDHOOK = (HYBRID, (0.0, 1.16, 5.5))
+
+
+def test_locate_a_zero_on_a_straight_path() -> None:
+    """ż_u goes from −0.03 to 0.07 m/s: the groundhook part switches at θ = 0.3."""
+    hs = 2e-4
+    sv = _segment([0.1, 0.05, -0.03, 1.0, 0.5], [0.1, 0.05, 0.07, 1.0, 0.5], hs)
+    (theta, code), code0 = _locate(*GROUNDHOOK, sv, hs)
+    assert theta == pytest.approx(0.3, abs=1e-9)
+    assert theta > 0.3  # just past the zero: the state there is on the far side
+    assert code != code0
+    assert code == discrete_state(*GROUNDHOOK, PHI, *sv[2])[0]
+
+
+def test_locate_the_earliest_of_two_zeros() -> None:
+    """ż_sE crosses zero at θ = 0.6 (the circuit dissipates), ż_u at θ = 0.25: 0.25 first."""
+    hs = 1e-4
+    sv = _segment([0.1, 0.04, -0.01, 1.0, 0.5], [0.1, 0.14, 0.03, 1.0, 0.5], hs)
+    (theta, _), _ = _locate(*GROUNDHOOK, sv, hs)
+    assert theta == pytest.approx(0.25, abs=1e-9)
+
+
+def test_a_zero_that_changes_nothing_is_passed_over() -> None:
+    """E > Φ|ż_sE| throughout: ż_sE and i crossing zero leave the circuit dissipating."""
+    hs = 1e-4
+    sv = _segment([0.1, 0.11, 0.2, 0.4, 5.0], [0.1, 0.09, 0.2, -0.4, 5.0], hs)
+    (theta, code), _ = _locate(PASSIVE, (4.0, 0.0, 0.0), sv, hs)
+    assert (theta, code) == (1.0, -1)
+
+
+def test_locate_a_dip_across_zero_and_back() -> None:
+    """ż_u = 0.01 − 0.08 θ(1 − θ) m/s is positive at both ends and below zero in between."""
+    hs = 2e-4
+    bend = [0.0, 0.0, 0.08, 0.0, 0.0]
+    sv = _segment([0.1, 0.05, 0.01, 1.0, 0.5], [0.1, 0.05, 0.01, 1.0, 0.5], hs, bend)
+    (theta, code), code0 = _locate(*GROUNDHOOK, sv, hs)
+    assert theta == pytest.approx((1 - math.sqrt(0.5)) / 2, abs=1e-9)
+    assert code != code0
+    # a dip that stays above zero is no switch
+    sv = _segment([0.1, 0.05, 0.03, 1.0, 0.5], [0.1, 0.05, 0.03, 1.0, 0.5], hs, bend)
+    assert _locate(*GROUNDHOOK, sv, hs)[0] == (1.0, -1)
+
+
+def test_no_dip_of_the_current_is_looked_for_where_the_coil_is_stiff() -> None:
+    """Where R_lin h/L_i > 1 the cubic does not follow i between the step's ends."""
+    hs = 2e-4
+    bend = [0.0, 0.0, 0.0, 0.8, 0.0]
+    sv = _segment([0.1, 0.05, 0.01, 0.1, 0.5], [0.1, 0.05, 0.01, 0.1, 0.5], hs, bend)
+    (theta, _), _ = _locate(PASSIVE, (4.0, 0.0, 0.0), sv, hs)
+    assert 0.0 < theta < 0.5  # i dips below zero: regeneration stops
+    assert _locate(PASSIVE, (4.0, 0.0, 0.0), sv, hs, stiff=True)[0] == (1.0, -1)
+
+
+# ---------------------------------------------------------------------------------------------
+# Accuracy matrix against the converged reference
+
+
+def event_road(height_m: float, length_m: float = 12.0) -> RoadProfile:
+    """MODEL.md §3 (c): half-cosine bump (pothole for height < 0) of 0.5 m at x0 = 2 m."""
+    x = np.arange(0.0, length_m + 1e-9, 2e-3)
+    inside = (x >= 2.0) & (x <= 2.5)
+    z = np.where(inside, 0.5 * height_m * (1.0 - np.cos(2.0 * np.pi * (x - 2.0) / 0.5)), 0.0)
+    return RoadProfile(axis="distance", x=x, elevation_m=z, name="bump")
+
+
+def washboard_road(length_m: float = 40.0) -> RoadProfile:
+    """A sine road a = 5 mm, λ = 1 m (§3 (c) ``sine``): at 12 m/s near the wheel-hop mode."""
+    x = np.arange(0.0, length_m + 1e-9, 2e-3)
+    return RoadProfile(axis="distance", x=x, elevation_m=5e-3 * np.sin(2 * np.pi * x), name="sine")
+
+
+# name → (speed [m/s], duration [s], settle [s], road maker)
+ROADS = {
+    f"C{v:.0f}-{seed}": (v, 3.0, 1.0, ("iso", seed))
+    for v in (10.0, 20.0, 30.0)
+    for seed in (1, 2, 3)
+}
+ROADS["bump"] = (10.0, 1.2, 0.0, ("bump", 0.05))
+ROADS["pothole"] = (10.0, 1.2, 0.0, ("bump", -0.05))
+ROADS["washboard"] = (12.0, 3.0, 1.0, ("washboard", 0))
+PARAM_SETS = {
+    "paper": {},
+    "c_cap-0.05": {"c_cap": 0.05},
+    "Li-20mH": {"Li": 0.02},
+    "R-0.6-20": {"R_min": 0.6, "R_max": 20.0, "R_c": 1.5},
+    "ka-2e6": {"ka": 2e6},
+}
+# name → (law, extra parameters)
+CONTROLLERS = {
+    "passive": ("passive", {}),
+    "hybrid": ("hybrid", {}),
+    "hybrid-a0": ("hybrid", {"alpha": 0.0}),
+    "skyhook": ("skyhook", {}),
+}
+METRICS = (
+    "ride_index_m_s2",
+    "max_suspension_travel_m",
+    "max_tyre_deflection_m",
+    "capacitor_voltage_final_v",
+    "energy_mechanical_in_j",
+    "energy_resistor_j",
+    "energy_friction_j",
+    "energy_capacitor_j",
+)
+BOUND = 5e-3  # the issue's bound
+CONVERGED = 5e-4  # h/16 against h/32
+MATRIX = [(r, p, c) for r in ROADS for p in PARAM_SETS for c in CONTROLLERS]
+MATRIX_IDS = ["/".join(case) for case in MATRIX]
+
+
+def _road(kind: tuple, speed: float, duration: float) -> RoadProfile:
+    if kind[0] == "iso":
+        return iso_profile_for_run(road_spectrum("C"), speed, duration, kind[1])
+    return event_road(kind[1]) if kind[0] == "bump" else washboard_road()
+
+
+def _case(road: str, param_set: str, controller: str):
+    speed, duration, settle, kind = ROADS[road]
+    law, extra = CONTROLLERS[controller]
+    params = SuspensionParams(speed=speed, **PARAM_SETS[param_set], **extra)
+    return params, controller_from_name(law, params), _road(kind, speed, duration), duration, settle
+
+
+def _errors(a: SimulationMetrics, b: SimulationMetrics) -> dict[str, float]:
+    return {k: relative_error(getattr(a, k), getattr(b, k)) for k in METRICS}
+
+
+@pytest.mark.parametrize(("road", "param_set", "controller"), MATRIX, ids=MATRIX_IDS)
+def test_metrics_within_bound_of_converged_reference(road, param_set, controller) -> None:
+    params, ctrl, profile, duration, settle = _case(road, param_set, controller)
+    h = default_time_step(params, ctrl)
+    runs = [integrate(params, ctrl, profile, duration, h / k) for k in (1, 16, 32)]
+    fast, ref, finer = (simulation_metrics(r, settle) for r in runs)
+    unconverged = {k: e for k, e in _errors(ref, finer).items() if e > CONVERGED}
+    if unconverged:
+        pytest.skip(
+            f"{road}/{param_set}/{controller}: no converged reference, h/16 vs h/32 {unconverged}"
+        )
+    bad = {k: f"{e:.2e}" for k, e in _errors(fast, ref).items() if not e <= BOUND}
+    assert not bad, f"relative errors at h = {h:g} s over {BOUND:g}: {bad}"
+    assert ref.energy_mechanical_in_j > 0 and ref.capacitor_voltage_final_v > 0
+
+
+# ---------------------------------------------------------------------------------------------
+# Agreement with the solve_ivp reference (switches as events) on 1 s records
+
+REFERENCE_CASES = [(p, c) for p in PARAM_SETS for c in CONTROLLERS]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("param_set", "controller"), REFERENCE_CASES, ids=["/".join(c) for c in REFERENCE_CASES]
+)
+def test_metrics_agree_with_solve_ivp_events(param_set: str, controller: str) -> None:
+    law, extra = CONTROLLERS[controller]
+    params = SuspensionParams(**PARAM_SETS[param_set], **extra)
+    profile = iso_profile_for_run(road_spectrum("C"), params.speed, 1.0, seed=1)
+    fast = simulate(params, controller_from_name(law, params), profile, 1.0)
+    ref = reference_simulate(params, law, profile, 1.0, t_eval=fast.time_s, max_step=5e-5)
+    errors = _errors(simulation_metrics(fast, 0.5), simulation_metrics(ref, 0.5))
+    bad = {k: f"{e:.2e}" for k, e in errors.items() if not e <= BOUND}
+    assert not bad, f"relative errors over {BOUND:g}: {bad}"
+    assert abs(ref.energy_balance_error) < 1e-6
+
+
+# ---------------------------------------------------------------------------------------------
+# The cases of the notes (dask-and-studies.md, "Convergence of switching runs")
+
+
+def test_switches_held_to_the_step_were_the_error() -> None:
+    """ISO C, 10 m/s, seed 1, α = 0, 6 s: MST 2.4 % off with R and the mode held per step."""
+    p = SuspensionParams(speed=10.0, alpha=0.0)
+    ctrl = controller_from_name("hybrid", p)
+    profile = iso_profile_for_run(road_spectrum("C"), p.speed, 6.0, seed=1)
+    h = default_time_step(p, ctrl)
+    ref = simulation_metrics(integrate(p, ctrl, profile, 6.0, h / 16), 1.0)
+    located = simulation_metrics(simulate(p, ctrl, profile, 6.0), 1.0)
+    held = simulation_metrics(integrate(p, ctrl, profile, 6.0, h, max_switches_per_step=0), 1.0)
+    mst = "max_suspension_travel_m"
+    assert relative_error(getattr(held, mst), getattr(ref, mst)) > 1e-2
+    assert max(_errors(located, ref).values()) < 1e-3
+
+
+NOT_CONVERGING = SuspensionParams(alpha=0.6, R_min=0.6, R_max=20.0, Li=0.02, R_c=1.5, speed=30.0)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_formerly_non_converging_loop_converges(seed: int) -> None:
+    """Hybrid α = 0.6, R 0.6–20 Ω, L_i = 20 mH, ISO C at 30 m/s (MTD moved 12 % between 10 and
+    5 µs with held or continuously evaluated switches): with the switches located, MTD at the
+    default step and at half of it agree to 0.1 %, so a --verify rerun would not flag it."""
+    p = NOT_CONVERGING
+    ctrl = controller_from_name("hybrid", p)
+    profile = iso_profile_for_run(road_spectrum("C"), p.speed, 10.0, seed=seed)
+    h = default_time_step(p, ctrl)
+    runs = [simulate(p, ctrl, profile, 10.0, time_step_s=step) for step in (h, h / 2)]
+    for res in runs:
+        assert all(np.all(np.isfinite(getattr(res, n))) for n in ("zs_m", "zu_m", "current_a"))
+        assert abs(res.energy_balance_error) < 1e-3
+    a, b = (simulation_metrics(r, 1.0) for r in runs)
+    assert relative_error(a.max_tyre_deflection_m, b.max_tyre_deflection_m) < 1e-3
+
+
+# ---------------------------------------------------------------------------------------------
+# Sliding, and the range of steps
+
+
+@pytest.mark.parametrize("controller", CONTROLLER_NAMES)
+def test_sliding_along_the_emf_stays_bounded(controller: str) -> None:
+    """c_cap = 1 mF (below the sliders): while ż_sE grows E follows Φ|ż_sE|, the circuit
+    chattering between its modes. The run ends, stays finite, E never passes the EMF and the
+    energy balance closes."""
+    p = SuspensionParams(c_cap=1e-3, R_min=0.5, R_c=1.0)
+    profile = iso_profile_for_run(road_spectrum("C"), p.speed, 4.0, seed=0)
+    res = simulate(p, controller_from_name(controller, p), profile, 4.0)
+    for name in ("zs_m", "current_a", "capacitor_v", "energy_mechanical_in_j"):
+        assert np.all(np.isfinite(getattr(res, name))), name
+    emf = p.phi * np.abs(res.vs_m_s - res.vemd_m_s)
+    e = res.capacitor_v
+    assert np.all(np.diff(e) >= 0.0)
+    assert np.all(e <= np.maximum.accumulate(emf) * (1 + 1e-3) + 1e-12)
+    assert abs(res.energy_balance_error) < 1e-3
+    # sliding did happen: E within 1 % of the EMF, regenerating, over ≥ 20 samples in a row
+    close = (np.abs(emf - e) < 1e-2 * e) & res.regenerating
+    runs = np.diff(np.flatnonzero(np.diff(np.r_[0, close.astype(int), 0])))[::2]
+    assert runs.size and runs.max() >= 20
+
+
+@pytest.mark.parametrize("controller", CONTROLLER_NAMES)
+@pytest.mark.parametrize("param_set", ["paper", "R-0.6-20"])
+def test_any_step_in_range(param_set: str, controller: str) -> None:
+    """simulate() runs for h = 10 µs … 1 ms; at 10 µs it is converged (vs 5 µs)."""
+    law, extra = CONTROLLERS[controller]
+    p = SuspensionParams(speed=30.0, **PARAM_SETS[param_set], **extra)
+    ctrl = controller_from_name(law, p)
+    profile = iso_profile_for_run(road_spectrum("C"), p.speed, 2.0, seed=4)
+    for h in (1e-5, 1e-3):
+        res = simulate(p, ctrl, profile, 2.0, time_step_s=h)
+        assert res.time_step_s == pytest.approx(h)
+        for name in ("zs_m", "zu_m", "current_a", "capacitor_v", "energy_resistor_j"):
+            assert np.all(np.isfinite(getattr(res, name))), name
+        assert np.all(np.diff(res.capacitor_v) >= 0.0)
+        if h == 1e-5:
+            fine = simulation_metrics(integrate(p, ctrl, profile, 2.0, 5e-6), 1.0)
+            assert max(_errors(simulation_metrics(res, 1.0), fine).values()) < 1e-4
