@@ -6,6 +6,7 @@ A tiny plan (2 seeds, 2 s records) stands in for the full one so the test runs i
 from __future__ import annotations
 
 import dataclasses
+import os
 from pathlib import Path
 
 import numpy as np
@@ -51,6 +52,19 @@ def test_store_and_load_round_trip(tmp_path: Path) -> None:
             np.testing.assert_array_equal(back[name][col], values)
     path.write_bytes(b"not a zip file")
     assert data._load(path) is None  # damaged: recompute, never fail
+
+
+def test_only_the_newest_files_are_kept(tmp_path: Path) -> None:
+    tables = {name: {"x": np.arange(2.0)} for name in ("sweep_R", "runs")}
+    for k in range(data.CACHE_KEEP + 3):
+        path = tmp_path / f"paper-{k:02d}.npz"
+        data._store(path, tables)
+        os.utime(path, (1000.0 + k, 1000.0 + k))
+    data._store(tmp_path / "paper-new.npz", tables)
+    kept = sorted(p.name for p in tmp_path.glob("paper-*.npz"))
+    assert len(kept) == data.CACHE_KEEP and "paper-new.npz" in kept
+    assert "paper-00.npz" not in kept and f"paper-{data.CACHE_KEEP + 2:02d}.npz" in kept
+    assert not list(tmp_path.glob("*.tmp"))
 
 
 def test_second_start_loads_what_the_first_computed(

@@ -14,8 +14,8 @@ file keyed by a SHA-256 hash of the code's inputs: the source of ``model/paper.p
 simulation, road synthesis, metrics, plan and claims), the plan itself, the numpy, numba and
 scipy versions and a format number. A server start with an unchanged model loads them (well
 under a second) and rebuilds the figures and claims from them; any change to one of those
-modules changes the key, so a stale table is never shown (old files are left in place; they
-are a few hundred kB). The first start
+modules changes the key, so a stale table is never shown; the :data:`CACHE_KEEP` newest files (under
+1 MB each) are kept, older ones removed. The first start
 after a change computes the full plan in the background (tens of seconds on 2 cores) and
 stores it. The folder is ``$EMD_LAB_CACHE`` if set (``off`` disables the cache), else
 ``$XDG_CACHE_HOME/emd-lab`` or ``~/.cache/emd-lab``. A cache that cannot be read or written
@@ -52,12 +52,15 @@ __all__ = [
     "cache_dir",
     "cache_key",
     "CACHE_FORMAT",
+    "CACHE_KEEP",
 ]
 
 log = logging.getLogger("emd_lab.dashboard")
 
 CACHE_FORMAT = 1
 """Version of the cached file's layout (part of the key)."""
+CACHE_KEEP = 8
+"""Cached files kept (the newest); older ones are removed when a new one is written."""
 _MODEL_DIR = Path(__file__).resolve().parents[2] / "model"
 _TABLES = ("sweep_R", "sweep_Li", "runs", "psds", "voltage")
 
@@ -170,8 +173,17 @@ def _store(path: Path, tables: dict[str, Table]) -> None:
         with os.fdopen(fd, "wb") as fh:
             np.savez(fh, **arrays)  # type: ignore[arg-type]  # numpy's stub: allow_pickle
         os.replace(tmp, path)
+        for old in sorted(path.parent.glob("paper-*.npz"), key=_mtime)[:-CACHE_KEEP]:
+            old.unlink(missing_ok=True)
     except OSError as exc:
         log.warning("cannot write the paper cache %s (%s)", path, exc)
+
+
+def _mtime(path: Path) -> float:
+    try:
+        return path.stat().st_mtime
+    except OSError:  # removed meanwhile by another process
+        return 0.0
 
 
 def _tables(exp: ExperimentPlan) -> dict[str, Table]:
