@@ -212,21 +212,30 @@ def _opposite(a: float, b: float) -> bool:
     return (a < 0.0 and b > 0.0) or (a > 0.0 and b < 0.0)
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _may_dip(g0: float, s0: float, g1: float, s1: float) -> bool:
+    """Whether the Hermite cubic (ends g0, g1 of one sign; slopes × step s0, s1) may dip
+    across zero: it heads towards zero at the start and away at the end (an S-shaped dip would
+    be motion the step does not resolve), and Hermite's basis, which bounds |cubic − linear
+    part| by 4/27 (|s0| + |s1|), lets it reach zero.
+    """
+    above = g0 > 0.0 and g1 > 0.0 and s0 < 0.0 and s1 > 0.0
+    below = g0 < 0.0 and g1 < 0.0 and s0 > 0.0 and s1 < 0.0
+    return (above or below) and min(abs(g0), abs(g1)) <= (4.0 / 27.0) * (abs(s0) + abs(s1))
+
+
 @njit(cache=True, error_model="numpy")
 def _first_bracket(g0: float, s0: float, g1: float, s1: float, dips: bool) -> tuple[float, float]:
     """(θ_lo, θ_hi) around the first zero in (0, 1) of the Hermite cubic; θ_hi < 0 if none.
 
     g0, g1: values at θ = 0, 1; s0, s1: slopes times the step. A zero at an end is no
     crossing (symmetric under g → −g). Where both ends have the same sign, the cubic may still
-    dip across zero and back inside the step (a brief switch): the bracket then ends at its
-    extremum. Hermite's basis bounds |cubic − linear part| by 4/27 (|s0| + |s1|), which rules
-    that out cheaply almost always. ``dips``: whether to look for such a dip at all.
+    dip across zero and back inside the step (a brief switch, see :func:`_may_dip`): the
+    bracket then ends at its extremum. ``dips``: whether to look for such a dip at all.
     """
     if _opposite(g0, g1):
         return 0.0, 1.0
-    if not dips or g0 == 0.0 or g1 == 0.0 or (g0 > 0.0) != (g1 > 0.0):
-        return 0.0, -1.0
-    if min(abs(g0), abs(g1)) > (4.0 / 27.0) * (abs(s0) + abs(s1)):
+    if not (dips and _may_dip(g0, s0, g1, s1)):
         return 0.0, -1.0
     a3 = 2.0 * (g0 - g1) + s0 + s1
     a2 = 3.0 * (g1 - g0) - 2.0 * s0 - s1
@@ -324,17 +333,16 @@ def locate_switch(
 def _may_switch(
     hs: float, gv: NDArray[np.float64], rows: tuple[int, int, int, int], stiff: bool
 ) -> bool:
-    """Whether a switching function may have a zero inside the step (see locate_switch)."""
+    """Whether a switching function may have a zero inside the step: a cheap superset of
+    the cases :func:`locate_switch` examines (run at every step, so without branches)."""
     i0, id0, i1, id1 = rows
     bound = (4.0 / 27.0) * hs
+    found = False
     for row in range(gv.shape[1]):
         a, b = gv[i0, row], gv[i1, row]
-        if _opposite(a, b):
-            return True
-        dips = not (stiff and row == _ROW_I)
-        if dips and min(abs(a), abs(b)) <= bound * (abs(gv[id0, row]) + abs(gv[id1, row])):
-            return True
-    return False
+        near = min(abs(a), abs(b)) <= bound * (abs(gv[id0, row]) + abs(gv[id1, row]))
+        found |= ((a < 0.0) != (b < 0.0)) | (near & ((not stiff) | (row != _ROW_I)))
+    return found
 
 
 def road_table(x: NDArray[np.float64], z: NDArray[np.float64]) -> NDArray[np.float64]:
