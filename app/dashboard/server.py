@@ -135,7 +135,7 @@ class DashboardServer:
         else:
             self.warm.set()
             self.facts_ready.set()
-        self.paper: PaperData | None = PaperData(quick=True, after=self.warm) if paper else None
+        self.paper: PaperData | None = PaperData(after=self.warm) if paper else None
         if self.paper is not None:
             self.paper.start()
         self.server = viser.ViserServer(host=host, port=port, label="EMD Suspension Lab",

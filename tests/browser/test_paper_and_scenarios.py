@@ -72,14 +72,17 @@ def test_paper_tab_shows_every_figure_button_and_the_claims(shared_tab: Dashboar
     for label in FIGURE_BUTTONS:
         assert tab.page.get_by_role("button", name=label, exact=True).count() == 1, label
     _wait_text(tab, "C10")  # the claims table appears once the server's data are ready
-    table = tab.page.locator("table").filter(has_text="share agreeing")
+    table = tab.page.locator("table").filter(has_text="where it breaks")
     rows = table.locator("tr").all_inner_texts()
     keys = [r.split()[0] for r in rows[1:]]
-    assert keys == [f"C{k}" for k in range(1, 11)]
+    assert set(keys) == {f"C{k}" for k in range(1, 11)}, keys
+    for key in ("C2", "C5", "C7", "C8"):  # compound claims: a row per part
+        assert keys.count(key) >= 3, (key, keys)
     for row in rows[1:]:
-        assert re.search(r"\b(holds|partly|does not hold)\b", row), row
-        assert re.search(r"\d+%", row), row
-    assert tab.page.get_by_text(re.compile("quick mode")).count() >= 1
+        assert re.search(r"\b(holds|partly|does not hold|undecided)\b", row), row
+    assert any(r.startswith("C8") and "MST" in r and "α = 0" in r for r in rows), rows
+    assert tab.page.get_by_text(re.compile("95 %")).count() >= 1
+    assert tab.page.get_by_text(re.compile("quick mode")).count() == 0, "the full run is shown"
 
 
 def test_figure_button_sets_its_conditions_and_shows_the_figure(
