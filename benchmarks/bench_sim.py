@@ -2,10 +2,10 @@
 
 Measures, after warm-up (numba compiled or loaded from its cache),
 
-(a) ``simulate()`` of 10 s simulated time on a class C road at 72 km/h (the paper's values),
-    median per controller — target ≤ 10 ms;
+(a) ``simulate()`` of 10 s simulated time on a class C road at 72 km/h (the paper's values,
+    every switch located inside the step), median per controller — target ≤ 5 ms;
 (b) the independent solve_ivp reference (tests/sim_reference.py: RK45, rtol 1e-8, max_step
-    5·10⁻⁵ s, controller and circuit mode evaluated continuously) on the same 10 s record,
+    5·10⁻⁵ s, switches of controller and circuit mode located as events) on the same 10 s record,
     timed once per controller in the same run (``--quick``: a 1 s record, scaled × 10), and the
     speed-up ratio reference / fast — target ≥ 300×; the two routes' MST, MTD and final E are
     printed side by side;
@@ -43,7 +43,7 @@ from model.simulation import simulate, warm_up  # noqa: E402
 from tests.sim_reference import reference_simulate  # noqa: E402
 
 DURATION_S = 10.0
-TARGET_SIM_S = 10e-3
+TARGET_SIM_S = 5e-3
 TARGET_SPEEDUP = 300.0
 TARGET_SWEEP_S = 0.2
 SWEEP_ALPHAS = (0.0, 0.2, 0.4, 0.6, 0.8, 1.0)
@@ -137,7 +137,10 @@ def main(argv: list[str] | None = None) -> int:
     scale = DURATION_S / ref_duration
     print(
         f"(b) solve_ivp reference (RK45, rtol 1e-8, max_step 5e-5 s) on "
-        f"{ref_duration:g} s" + (f", scaled × {scale:g}" if scale != 1 else "") + ", one run each"
+        f"{ref_duration:g} s"
+        + (f", scaled × {scale:g}" if scale != 1 else "")
+        + ", one run each"
+        + ", switches as events"
     )
     t_ref, speedups = {}, {}
     for name in CONTROLLER_NAMES:

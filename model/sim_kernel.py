@@ -152,22 +152,19 @@ def n_switching_functions(kind: int, law: Law) -> int:
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def switching_values(
+def _switching_row(
     kind: int,
     law: Law,
     phi: float,
-    sv: NDArray[np.float64],
-    ix: int,
+    x: tuple[float, float, float, float, float],
     gv: NDArray[np.float64],
     ig: int,
 ) -> None:
-    """The switching functions at x = sv[ix] = (ż_s, ż_EMD, ż_u, i, E) into gv[ig].
+    """The switching functions at x = (ż_s, ż_EMD, ż_u, i, E) into gv[ig] (module docstring).
 
-    All are linear in x, so the same map takes ẋ to their time derivatives. (Rows of 2-D
-    arrays rather than 1-D arrays: views and array swaps in the loop cost atomic reference
-    counts.)
+    All are linear in x, so the same map takes ẋ to their time derivatives.
     """
-    vs, ve, vu, i, e = sv[ix, 0], sv[ix, 1], sv[ix, 2], sv[ix, 3], sv[ix, 4]
+    vs, ve, vu, i, e = x
     v = vs - ve
     zsu = vs - vu
     gv[ig, 0] = v
@@ -186,6 +183,44 @@ def switching_values(
         gv[ig, 4] = vs
         gv[ig, 5] = law[0] * vs - law[1] * zsu  # R_c ż_s/ż_su = R_min
         gv[ig, 6] = law[0] * vs - law[2] * zsu  # R_c ż_s/ż_su = R_max
+
+
+@njit(cache=True, error_model="numpy")
+def switching_values(
+    kind: int,
+    law: Law,
+    phi: float,
+    sv: NDArray[np.float64],
+    ix: int,
+    gv: NDArray[np.float64],
+    ig: int,
+) -> None:
+    """The switching functions at x = sv[ix] = (ż_s, ż_EMD, ż_u, i, E) into gv[ig].
+
+    (Rows of 2-D arrays rather than 1-D arrays: views and array swaps in the loop cost atomic
+    reference counts.)
+    """
+    _switching_row(kind, law, phi, (sv[ix, 0], sv[ix, 1], sv[ix, 2], sv[ix, 3], sv[ix, 4]), gv, ig)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _switching_at(
+    kind: int,
+    law: Law,
+    phi: float,
+    w: NDArray[np.float64],
+    iy: int,
+    ik: int,
+    rate: float,
+    gv: NDArray[np.float64],
+    rows: tuple[int, int],
+) -> None:
+    """Switching functions at the state w[iy], and their derivatives from w[ik] (the right-
+    hand side without the linear term −rate·i), into gv[rows[0]], gv[rows[1]]."""
+    x = (w[iy, 3], w[iy, 4], w[iy, 5], w[iy, 6], w[iy, 7])
+    _switching_row(kind, law, phi, x, gv, rows[0])
+    xd = (w[ik, 3], w[ik, 4], w[ik, 5], w[ik, 6] - rate * w[iy, 6], w[ik, 7])
+    _switching_row(kind, law, phi, xd, gv, rows[1])
 
 
 @njit(cache=True, error_model="numpy")
@@ -294,7 +329,7 @@ def locate_switch(
     hs: float,
     sv: NDArray[np.float64],
     gv: NDArray[np.float64],
-    rows: tuple[int, int, int, int],
+    g_rows: tuple[int, int, int, int],
     kind: int,
     law: Law,
     phi: float,
@@ -304,14 +339,14 @@ def locate_switch(
 ) -> tuple[float, int]:
     """Earliest switch on the Hermite interpolant of a step hs [s]: (θ ∈ (0, 1], code after).
 
-    ``rows`` (start value, start derivative, end value, end derivative) index both ``sv``,
-    the switching variables x = (ż_s, ż_EMD, ż_u, i, E) and ẋ, and ``gv``, the switching
-    functions (:func:`switching_values`) and their derivatives; sv[iw] is scratch. ``code0``
+    ``sv`` rows 0–3: the switching variables x = (ż_s, ż_EMD, ż_u, i, E) and ẋ at the step's
+    start, x and ẋ at its end; sv[iw] is scratch. ``g_rows`` index the same four in ``gv``,
+    the switching functions (:func:`switching_values`) and their derivatives. ``code0``
     is the state held over the step. ``stiff``: the coil relaxes within the step (R_lin h/L_i
     > 1), where the cubic does not follow i between the ends: no dip of i is looked for.
     Returns (1.0, −1) if no zero of a switching function changes the code.
     """
-    i0, id0, i1, id1 = rows
+    i0, id0, i1, id1 = g_rows
     best, best_code = 1.0, -1
     for row in range(gv.shape[1]):
         g0, s0, g1, s1 = gv[i0, row], hs * gv[id0, row], gv[i1, row], hs * gv[id1, row]
@@ -321,7 +356,7 @@ def locate_switch(
         theta = _cubic_root(g0, s0, g1, s1, lo, hi)
         if theta >= best:
             continue
-        hermite_point(theta, hs, sv, rows, iw)
+        hermite_point(theta, hs, sv, (0, 1, 2, 3), iw)
         x = (sv[iw, 0], sv[iw, 1], sv[iw, 2], sv[iw, 3], sv[iw, 4])
         code = discrete_state(kind, law, phi, x[0], x[1], x[2], x[3], x[4])[0]
         if code != code0:
@@ -566,8 +601,9 @@ def run(
     out = np.zeros((N_OUT, n_steps + 1))
     w = np.zeros((_N_WORK, N_STATE))
     iy, iy1, ik, ik1 = 0, 1, 2, 3  # state and derivative at a step's start, at its end
-    # x = (ż_s, ż_EMD, ż_u, i, E) and ẋ at a step's start and end, scratch; the switching
-    # functions and their derivatives at the start and end (rows exchanged by index)
+    # x = (ż_s, ż_EMD, ż_u, i, E) and ẋ at a step's start and end, scratch (filled to locate
+    # a switch); the switching functions and their derivatives at the start and end (rows
+    # exchanged by index)
     sv = np.zeros((5, N_SWITCH_VARS))
     gv = np.zeros((4, n_switching_functions(kind, law)))
     sw, sw1 = (0, 1, 2, 3), (2, 3, 0, 1)
@@ -602,9 +638,7 @@ def run(
         events = 0
         held_off = False
         if fresh:
-            _switch_variables(w, iy, ik, held[3] * inv_li, sv, sw[0], sw[1])
-            switching_values(kind, law, phi, sv, sw[0], gv, sw[0])
-            switching_values(kind, law, phi, sv, sw[1], gv, sw[1])
+            _switching_at(kind, law, phi, w, iy, ik, held[3] * inv_li, gv, (sw[0], sw[1]))
         while True:
             hs = h - s
             rate = held[3] * inv_li
@@ -622,9 +656,7 @@ def run(
             code1, mode = discrete_state(
                 kind, law, phi, w[iy1, 3], w[iy1, 4], w[iy1, 5], w[iy1, 6], w[iy1, 7]
             )
-            _switch_variables(w, iy1, ik1, rate, sv, sw[2], sw[3])
-            switching_values(kind, law, phi, sv, sw[2], gv, sw[2])
-            switching_values(kind, law, phi, sv, sw[3], gv, sw[3])
+            _switching_at(kind, law, phi, w, iy1, ik1, rate, gv, (sw[2], sw[3]))
             stiff = rate * hs > 1.0
             chattering = events > 0 and events >= max_events
             if chattering and code1 != code and code % 3 != 1 and not held_off:
@@ -639,6 +671,8 @@ def run(
                 continue
             if events >= max_events or not (code1 != code or _may_switch(hs, gv, sw, stiff)):
                 break
+            _switch_variables(w, iy, ik, rate, sv, 0, 1)
+            _switch_variables(w, iy1, ik1, rate, sv, 2, 3)
             theta, code_new = locate_switch(hs, sv, gv, sw, kind, law, phi, code, 4, stiff)
             if code_new < 0 and code1 != code and events > 0:
                 # No zero since the restart, yet the state changed: at the restart the state
@@ -664,9 +698,7 @@ def run(
             q, r, smooth = decode_state(kind, law, code)
             held = (q, r, smooth, _state_resistance(w, iy, law) if smooth else r)
             _derivatives(w, iy, zg_s, held, law, c, ik)
-            _switch_variables(w, iy, ik, held[3] * inv_li, sv, sw[0], sw[1])
-            switching_values(kind, law, phi, sv, sw[0], gv, sw[0])
-            switching_values(kind, law, phi, sv, sw[1], gv, sw[1])
+            _switching_at(kind, law, phi, w, iy, ik, held[3] * inv_li, gv, (sw[0], sw[1]))
             events += 1
         # the step's end is the next one's start, with its derivative in the held state
         iy, iy1, ik, ik1 = iy1, iy, ik1, ik
