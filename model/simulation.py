@@ -21,16 +21,20 @@ RK4 (Cox & Matthews 2002) on a fixed output grid t = k·h, restarted at every sw
   dashboard's slider range); ETDRK4 integrates it exactly, so the step is not bound by L_i/R and
   the quasi-static limit i → (Φ v − E)/R is reproduced for any R/L_i·h; every other state has
   no stiff linear part and ETDRK4 reduces to the classical RK4 there;
-* the controller's branch and the circuit mode are held over a step only up to the next switch
-  (:mod:`model.switching`): after each step the discrete state is evaluated at its end; where
-  it changed, the earliest zero of the switching functions (ż_s, ż_u, ż_su; ż_s and the clips
-  of R_c ż_s/ż_su at R_min, R_max; ż_sE, Φ ż_sE ∓ E and i) is found on the step's cubic Hermite
-  interpolant, the step is retaken up to that instant and continued from there in the new
-  state. Between the skyhook law's clips R = R_c ż_s/ż_su is evaluated at every stage (the
-  exactly integrated part uses R at the step start, renewed when R drifts 10 % from it), so the
-  right-hand side is smooth inside every (sub-)step. After ``MAX_SWITCHES_PER_STEP`` switches in
-  one step (sliding along a switching surface) the state is held to the step's end. E is never
-  allowed to fall (the rectifier never discharges the capacitor);
+* the controller's branch and the circuit mode are held only up to the next switch: at each
+  step's end the switching functions (ż_s, ż_u, ż_su; ż_s and the clips of R_c ż_s/ż_su at
+  R_min, R_max; ż_sE, Φ ż_sE ∓ E and i) are evaluated with their derivatives; where one changed
+  sign, or its cubic Hermite interpolant over the step dips across zero and back, the earliest
+  zero after which the discrete state differs is found on that interpolant (Illinois), the
+  step is retaken up to that instant and continued from there in the new state. Between the
+  skyhook law's clips R = R_c ż_s/ż_su is evaluated at every stage (the exactly integrated part
+  uses R at the step start, renewed when R drifts 10 % from it), so the right-hand side is
+  smooth inside every (sub-)step. Where the state slides along a switching surface (E along
+  Φ|ż_sE| with small capacitors) the switches pile up: after ``MAX_SWITCHES_PER_STEP`` in one
+  step the state is held to the step's end — dissipation if the circuit was chattering, so
+  that E never passes Φ|ż_sE|. E is never allowed to fall (the rectifier never discharges the
+  capacitor). ``integrate(..., max_switches_per_step=0)`` is the former scheme, R and mode
+  sampled at each step's start and held over it;
 * the step, 2·10⁻⁴ s, resolves the fastest mechanical mode of the slider range (EMD mass on
   k_a = 2·10⁶ N/m, ~70 Hz) and road content up to 2.83 cycles/m at 150 km/h (118 Hz) with
   ≥ 40 steps per period. For the switching controllers it is shortened to at most the coil
@@ -94,7 +98,8 @@ class SimulationResult:
     capacitor_v : ndarray
         Capacitor voltage E [V].
     resistance_ohm : ndarray
-        Circuit resistance R [Ω] set by the controller (held over the following step).
+        Circuit resistance R [Ω] the controller's law gives at each sample (between samples
+        R switches at the located instants).
     regenerating : ndarray of bool
         True where the circuit is in regeneration mode (Eq. 15), False in dissipation (Eq. 16).
     energy_mechanical_in_j : ndarray

@@ -86,12 +86,22 @@ FOUND_E_OVERSHOOT = (
     "passive",
     163,
 )
+# With the switches located inside the step: a coil that relaxes within one step
+# (R h/L_i = 6.4) whose Hermite cubic dipped below zero between two positive currents — a
+# spurious switch, the energy balance 1.5 ‰ off — until dips of i were no longer looked for there.
+FOUND_STIFF_COIL_DIP = (
+    SuspensionParams(R=16.0, Li=5e-4, ka=2e4, c_cap=0.05, R_c=3.33, alpha=0.0, speed=10 / 3.6),
+    "A",
+    "passive",
+    0,
+)
 
 
 @PROPERTY_SETTINGS
 @given(scenarios())
 @example(FOUND_E_DROP)
 @example(FOUND_E_OVERSHOOT)
+@example(FOUND_STIFF_COIL_DIP)
 def test_results_finite_capacitor_sane_energy_closes(scenario) -> None:
     params, road, controller, seed = scenario
     res = _run(params, road, controller, seed)
@@ -102,8 +112,8 @@ def test_results_finite_capacitor_sane_energy_closes(scenario) -> None:
     assert np.all(np.diff(e) >= 0.0)
     # The capacitor never charges above the peak EMF Φ|ż_sE| seen so far (E(t) ≤ max Φ|ż_sE|).
     emf = params.phi * np.abs(res.vs_m_s - res.vemd_m_s)
-    # (held mode: up to one step of charging past it)
-    assert np.all(e <= np.maximum.accumulate(emf) * (1 + 5e-3) + 1e-12)
+    # (switches located: E meets Φ|ż_sE| between samples, whose maximum may lie between them)
+    assert np.all(e <= np.maximum.accumulate(emf) * (1 + 1e-3) + 1e-12)
     # Energies: positive inputs, the balance closes.
     assert res.energy_mechanical_in_j[-1] > 0
     assert np.all(np.diff(res.energy_resistor_j) >= 0)
