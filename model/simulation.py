@@ -14,7 +14,8 @@ that still flows against the rectified polarity (it lags v by about L_i/R) circu
 R alone, as in dissipation mode. Without that condition E would fall below zero whenever
 L_i/R is long compared with a velocity half-period (e.g. L_i = 50 mH, R = 0.5 Ω).
 
-Integration scheme (compiled loop in :mod:`model.sim_kernel`) — exponential time differencing
+Integration scheme (compiled loop in :mod:`model.sim_kernel`, :mod:`model.sim_steps`,
+:mod:`model.switching`) — exponential time differencing
 RK4 (Cox & Matthews 2002) on a fixed output grid t = k·h, restarted at every switch:
 
 * the coil current has the stiff linear term −(R/L_i) i (R/L_i reaches 6·10⁴ s⁻¹ over the
@@ -56,7 +57,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from model import sim_kernel
+from model import sim_kernel, sim_steps
 from model.controllers import CONTROLLER_NAMES, PASSIVE, Controller, controller_from_name
 from model.params import SuspensionParams
 from model.road_profile import RoadProfile, RoadProfileError
@@ -299,9 +300,9 @@ def integrate(
     out = sim_kernel.run(
         h,
         n_steps,
-        sim_kernel.road_table(profile.x, profile.elevation_m),
+        sim_steps.road_table(profile.x, profile.elevation_m),
         frame,
-        sim_kernel.kernel_constants(params),
+        sim_steps.kernel_constants(params),
         controller.kind,
         coeffs,
         max_switches_per_step,

@@ -1,9 +1,9 @@
-"""Switches located inside the integration step (model/sim_kernel.py; issue 11).
+"""Switches located inside the integration step (model/switching.py, sim_kernel.py; issue 11).
 
 * The compiled discrete state (branch of the resistance law, circuit mode) agrees with the laws
   of model/controllers.py and the circuit rule v2; every boundary between two discrete states
   is a zero of one of the switching functions.
-* :func:`model.sim_kernel.locate_switch` on interpolants with known zeros, also a dip across
+* :func:`model.switching.locate_switch` on interpolants with known zeros, also a dip across
   zero and back inside the step.
 * Accuracy matrix: roads (ISO C at 10, 20, 30 m/s × 3 seeds, a bump, a pothole, a washboard)
   × parameter sets × controllers — every metric at the default step within 0.5 % of a
@@ -23,6 +23,7 @@ import math
 import numpy as np
 import pytest
 
+from model import sim_kernel
 from model.controllers import (
     CONTROLLER_NAMES,
     HYBRID,
@@ -34,7 +35,9 @@ from model.controllers import (
 from model.params import SuspensionParams
 from model.road import road_spectrum
 from model.road_profile import RoadProfile, iso_profile_for_run
-from model.sim_kernel import (
+from model.sim_metrics import SimulationMetrics, simulation_metrics
+from model.simulation import default_time_step, integrate, simulate
+from model.switching import (
     circuit_mode,
     decode_state,
     discrete_state,
@@ -42,8 +45,6 @@ from model.sim_kernel import (
     n_switching_functions,
     switching_values,
 )
-from model.sim_metrics import SimulationMetrics, simulation_metrics
-from model.simulation import default_time_step, integrate, simulate
 from tests.sim_reference import reference_simulate, relative_error
 
 PHI = SuspensionParams().phi
@@ -385,3 +386,9 @@ def test_any_step_in_range(param_set: str, controller: str) -> None:
         if h == 1e-5:
             fine = simulation_metrics(integrate(p, ctrl, profile, 2.0, 5e-6), 1.0)
             assert max(_errors(simulation_metrics(res, 1.0), fine).values()) < 1e-4
+
+
+def test_cache_of_the_loop_follows_the_helpers_sources() -> None:
+    """numba keys run's on-disk cache to its closure: the hash of the helper modules' sources."""
+    cells = [cell.cell_contents for cell in sim_kernel.run.py_func.__closure__ or ()]
+    assert sim_kernel._helpers_stamp() in cells
