@@ -118,7 +118,8 @@ def _make_run(helpers: str) -> Any:
             for j in range(N_STATE):
                 out[j, n] = w[iy, j]
             out[_ACC, n] = w[ik, 3]
-            out[_R, n] = law[0] * w[iy, 3] / (w[iy, 3] - w[iy, 5]) if smooth else r  # the law's
+            # R as the law gives it at the sample
+            out[_R, n] = law[0] * w[iy, 3] / (w[iy, 3] - w[iy, 5]) if smooth else r
             out[_MODE, n] = mode
             out[_ZG, n] = zg_start
             if n == n_steps:
