@@ -10,6 +10,7 @@ from app.cli.main import main
 from app.dashboard.pipeline import TimeCache, compute_time, verify_time
 from app.dashboard.readout import metrics_markdown
 from model.convergence import CAUTION_LIMIT, CHECKED_METRICS, relative_differences, verify
+from model.params import SuspensionParams
 from model.scenario import Scenario
 
 # The closed loop of the notes without a converged answer (hybrid α = 0.6, R_min 0.6 Ω,
@@ -71,3 +72,30 @@ def test_verify_of_a_run_at_the_smallest_step_is_a_clear_error() -> None:
     result = s.simulate(time_step_s=1e-5)
     with pytest.raises(ValueError, match="time_step"):
         verify(s, result)
+
+
+# A loop without a converged answer: with a tiny capacitor the circuit slides along
+# Φ|ż_sE| = E (a Filippov sliding mode the two-mode model only approximates), and the skyhook
+# law's harvested energy moves by tens of per cent when the step is halved.
+SLIDING = ["--controller", "skyhook", "--set", "c_cap=1e-4", "--road", "C", "--speed", "30"]
+
+
+def test_a_loop_without_a_converged_answer_is_flagged(capsys) -> None:
+    conv = _sim_json(capsys, "--verify", *SLIDING)["convergence"]
+    assert max(conv.values()) > 10 * CAUTION_LIMIT, conv
+    assert main(["sim", "--verify", *SLIDING]) == 0
+    assert "CAUTION: no converged answer" in capsys.readouterr().out
+    params = SuspensionParams(c_cap=1e-4, speed=30.0)
+    s = Scenario(params=params, controller="skyhook", road="C")
+    time = compute_time(s)
+    assert time is not None
+    checks = verify_time(s, time, TimeCache())
+    assert checks is not None
+    assert "SAEMSS-B has no converged answer here" in metrics_markdown(None, time, checks=checks)
+
+
+def test_the_notes_hard_case_converges_with_located_switches(capsys) -> None:
+    """The notes' case (b) had no converged answer with switches held to the step grid; with
+    every switch located inside the step its metrics hold to well under 1 % (MODEL.md §3)."""
+    conv = _sim_json(capsys, "--verify", *HARD)["convergence"]
+    assert max(conv.values()) < CAUTION_LIMIT, conv
