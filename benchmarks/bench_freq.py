@@ -19,7 +19,6 @@ Options: ``--quick`` (fewer repeats), ``--json`` (machine-readable result on the
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import sys
@@ -33,7 +32,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import control
 from scipy import integrate, optimize
 
-from benchmarks._timing import median_time
+from benchmarks._timing import bench_arguments, median_time
 from model.controllers import controller_from_name
 from model.estimate import estimate_response
 from model.params import SuspensionParams
@@ -109,10 +108,7 @@ def naive_sweep(p: SuspensionParams, road: RoadSpectrum, values: np.ndarray, spe
 
 # --------------------------------------------------------------------------- main
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="fewer repeats (smoke run)")
-    ap.add_argument("--json", action="store_true", help="also print one JSON line of results")
-    args = ap.parse_args(argv)
+    args = bench_arguments(__doc__, "fewer repeats (smoke run)", argv)
     scale = 0.1 if args.quick else 1.0
 
     def n(k: int) -> int:

@@ -21,7 +21,6 @@ Exit status 1 if a target of (a)–(c) is missed.
 
 from __future__ import annotations
 
-import argparse
 import json
 import subprocess
 import sys
@@ -33,7 +32,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from benchmarks._timing import median_time  # noqa: E402
+from benchmarks._timing import bench_arguments, median_time  # noqa: E402
 from model.controllers import CONTROLLER_NAMES, controller_from_name  # noqa: E402
 from model.params import SuspensionParams  # noqa: E402
 from model.road import road_spectrum  # noqa: E402
@@ -97,10 +96,7 @@ def cold_start() -> tuple[float, float, float, float]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="fewer repeats, 1 s reference record")
-    ap.add_argument("--json", action="store_true", help="also print one JSON line of results")
-    args = ap.parse_args(argv)
+    args = bench_arguments(__doc__, "fewer repeats, 1 s reference record", argv)
     repeats = 5 if args.quick else 30
 
     warm_up()  # compiles or loads the numba cache (also for the cold-start subprocess)
