@@ -217,11 +217,8 @@ def modified_response_evaluator(
 
 
 def modified_frequency_response(
-    params: SuspensionParams,
-    freq_hz: ArrayLike,
-    R: ArrayLike | None = None,
-    Li: ArrayLike | None = None,
+    params: SuspensionParams, freq_hz: ArrayLike, **sweep: ArrayLike | None
 ) -> FrequencyResponse:
-    """H1–H3 of the modified model at s = j 2π f (MODEL.md §2b): the arguments and the
-    result as in :func:`model.transfer.frequency_response`."""
-    return FrequencyResponse.evaluate(freq_hz, modified_response_evaluator(params, R=R, Li=Li))
+    """H1–H3 of the modified model at s = j 2π f (MODEL.md §2b): the arguments (``R``, ``Li``
+    sweeps) and the result as in :func:`model.transfer.frequency_response`."""
+    return FrequencyResponse.evaluate(freq_hz, modified_response_evaluator(params, **sweep))
