@@ -36,19 +36,19 @@ def _scheduler_tasks(engine: Engine) -> int:
 
 
 def test_progress_counts_every_run_and_snapshots_fill_in(engine: Engine) -> None:
-    study = Study((parse_range("alpha=0:1"),), duration_s=2.0, n_seeds=2, samples=60)
+    study = Study((parse_range("alpha=0:1"),), duration_s=2.0, n_seeds=2, samples=300)
     seen: list[tuple[int, int, int]] = []
 
     def progress(done: int, total: int, snapshot) -> None:
         seen.append((done, total, int(snapshot().has_result.sum())))
 
     result = run_study(engine, study, progress)
-    assert result.complete and len(result.runs) == 120
-    assert len(seen) == -(-120 // runs_per_task(2.0))  # one call per batch
-    assert [t for _, t, _ in seen] == [120] * len(seen)
+    assert result.complete and len(result.runs) == 600
+    assert len(seen) == -(-600 // runs_per_task(2.0)) > 1  # one call per batch
+    assert [t for _, t, _ in seen] == [600] * len(seen)
     done = [d for d, _, _ in seen]
-    assert done == sorted(done) and done[-1] == 120
-    assert seen[-1][2] == 60 and seen[0][2] < 60  # designs appear as their runs finish
+    assert done == sorted(done) and done[-1] == 600
+    assert seen[-1][2] == 300 and seen[0][2] < 300  # designs appear as their runs finish
 
 
 def test_cancel_stops_the_outstanding_tasks(engine: Engine) -> None:
@@ -92,7 +92,7 @@ def test_the_cluster_has_one_single_threaded_worker_per_requested_process(engine
 @pytest.mark.parametrize("duration", [1.5, 2.0, 10.0, 60.0, 600.0])
 def test_a_task_holds_at_least_100_ms_of_runs(duration: float) -> None:
     n = runs_per_task(duration)
-    assert n * RUN_COST_S_PER_SIMULATED_S * duration >= 0.1
+    assert n * RUN_COST_S_PER_SIMULATED_S * duration >= 0.2  # the estimate: ≥ 140 ms measured
     assert n == 1 or (n - 1) * RUN_COST_S_PER_SIMULATED_S * duration < 0.2
 
 

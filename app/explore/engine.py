@@ -4,10 +4,16 @@ By default :class:`Engine` starts an embedded ``LocalCluster`` with one single-t
 process per core (``threads_per_worker=1, processes=True``, no diagnostics dashboard); with a
 scheduler address (``tcp://HOST:PORT``, or :data:`SCHEDULER_ENV` in the environment) it uses
 an existing cluster instead, giving up after :data:`CONNECT_TIMEOUT_S`. Every worker loads the
-compiled simulation loop once (``client.run(warm_up)``); the embedded workers get a writable
-``NUMBA_CACHE_DIR`` (:func:`worker_environment`).
+compiled simulation loop once (``client.run(prepare_worker)``: :func:`model.simulation.warm_up`);
+the embedded workers get a writable ``NUMBA_CACHE_DIR`` (:func:`worker_environment`).
 
-One run costs ~12 ms per 10 s simulated, far less than a task's scheduling cost, so runs go
+Memory: Dask's nanny starts its workers with ``MALLOC_TRIM_THRESHOLD_=65536``, which also pins
+glibc's mmap threshold at 128 KiB, so every run's arrays (~7 MB for 10 s) are mapped afresh and
+zero-filled — ~2500 page faults a run, measured 120 instead of 180 runs/s per worker. Each
+worker process therefore sets both thresholds once (:func:`tune_malloc`, ``mallopt``) to the
+ceiling glibc's own adaptive rule reaches (32 MiB mmap, 64 MiB trim), before its first batch.
+
+One run costs ~6 ms per 10 s simulated, far less than a task's scheduling cost, so runs go
 in consecutive batches of about :data:`TASK_TARGET_S` of work (:func:`runs_per_task`). Results
 are keyed by run id: they do not depend on the batches, the workers or the order the batches
 finish in. Progress comes from ``distributed.as_completed(..., with_results=True)``;
@@ -16,6 +22,8 @@ finish in. Progress comes from ``distributed.as_completed(..., with_results=True
 
 from __future__ import annotations
 
+import ctypes
+import functools
 import math
 import os
 import tempfile
@@ -42,6 +50,9 @@ __all__ = [
     "ProgressCallback",
     "runs_per_task",
     "worker_environment",
+    "tune_malloc",
+    "prepare_worker",
+    "run_tuned_batch",
     "study_setup",
     "run_study",
 ]
@@ -52,8 +63,13 @@ CONNECT_TIMEOUT_S = 5.0
 """How long to try to reach an existing scheduler [s]."""
 TASK_TARGET_S = 0.2
 """Work per task [s]: well above the scheduler's per-task cost (~1 ms) and the ≥ 100 ms rule."""
-RUN_COST_S_PER_SIMULATED_S = 1.2e-3
-"""Measured cost of one run per simulated second (simulation, road synthesis, metrics) [s/s]."""
+RUN_COST_S_PER_SIMULATED_S = 0.8e-3
+"""Estimated cost of one run per simulated second (simulation, road synthesis, metrics) [s/s].
+Measured here 0.55–0.6 ms/s (SAEMSS-A, ISO C, 72 km/h, tuned allocator): a task then holds
+~140 ms of work."""
+MMAP_THRESHOLD_BYTES = 32 * 2**20
+TRIM_THRESHOLD_BYTES = 64 * 2**20
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3  # glibc's mallopt parameters
 
 ProgressCallback = Callable[[int, int, Callable[[], StudyResult]], None]
 """``(runs done, runs in all, snapshot)``; ``snapshot()`` summarises the runs done so far."""
@@ -70,6 +86,33 @@ class StudyCancelledError(Exception):
 def runs_per_task(duration_s: float) -> int:
     """Runs per task so that a task holds about :data:`TASK_TARGET_S` of work."""
     return max(1, math.ceil(TASK_TARGET_S / (RUN_COST_S_PER_SIMULATED_S * duration_s)))
+
+
+@functools.cache
+def tune_malloc() -> bool:
+    """Set glibc's mmap and trim thresholds of this process (once); False where there is no
+    glibc ``mallopt`` (the run is then only slower)."""
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return False
+    mmap_ok = mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES)
+    trim_ok = mallopt(_M_TRIM_THRESHOLD, TRIM_THRESHOLD_BYTES)
+    return bool(mmap_ok and trim_ok)
+
+
+def prepare_worker() -> bool:
+    """Run on every worker at start: tune its allocator, load the compiled loop."""
+    tuned = tune_malloc()
+    warm_up()
+    return tuned
+
+
+def run_tuned_batch(setup: RunSetup, specs: Sequence[RunSpec]) -> tuple[RunOutcome, ...]:
+    """The task: :func:`model.study_runs.run_batch` in a worker whose allocator is tuned (also
+    on a worker that joined an external cluster after the start)."""
+    tune_malloc()
+    return run_batch(setup, specs)
 
 
 def worker_environment() -> dict[str, str]:
@@ -165,7 +208,7 @@ class Engine:
             where = f"the scheduler at {self.scheduler}" if self.scheduler else "a local cluster"
             raise EngineError(f"cannot use {where}: {exc}") from None
         try:
-            self._client.run(warm_up)
+            self._client.run(prepare_worker)
         except Exception as exc:  # whatever the workers raised: one line, then stop
             self.close()
             first = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
@@ -235,7 +278,9 @@ class Engine:
             if self._cancelled.is_set():
                 raise StudyCancelledError
             futures = [
-                client.submit(run_batch, setup, batch, key=f"emd-runs-{token}-{k}", pure=False)
+                client.submit(
+                    run_tuned_batch, setup, batch, key=f"emd-runs-{token}-{k}", pure=False
+                )
                 for k, batch in enumerate(batches(runs, size))
             ]
             self._futures = futures
