@@ -43,6 +43,8 @@ def tab(server: viser.ViserServer) -> Iterator[tuple[ExploreTab, Page]]:
     explore = ExploreTab(server.gui, page.applied.append, page.reports.append, lambda: CURRENT)
     yield explore, page
     explore.close()
+    if explore.closing is not None:
+        explore.closing.join(30)
 
 
 def _wait_done(explore: ExploreTab, timeout_s: float = 120.0) -> None:
@@ -151,3 +153,6 @@ def test_close_shuts_the_cluster(server: viser.ViserServer) -> None:
     while explore._engine is not None and time.monotonic() < deadline:
         time.sleep(0.05)
     assert explore._engine is None
+    if explore.closing is not None:  # the cluster had started: it is being closed
+        explore.closing.join(30)
+        assert not explore.closing.is_alive()

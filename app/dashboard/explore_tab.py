@@ -157,6 +157,7 @@ class ExploreTab:
         self._cancel = threading.Event()
         self._running = False  # a study thread is running (set and read under the lock)
         self._closed = False
+        self.closing: threading.Thread | None = None  # closing the cluster, after close()
         self._gen = 0
         self.result: StudyResult | None = None
         gui.add_markdown(
@@ -356,10 +357,13 @@ class ExploreTab:
 
     # ------------------------------------------------------------------ lifecycle
     def _close_engine(self) -> None:
+        """Close the cluster in a thread of its own (~1 s); not a daemon, so that an exiting
+        server waits for it instead of leaving worker processes behind."""
         with self._lock:
             engine, self._engine = self._engine, None
         if engine is not None:
-            threading.Thread(target=engine.close, name="explore-close", daemon=True).start()
+            self.closing = threading.Thread(target=engine.close, name="explore-close")
+            self.closing.start()
 
     def close(self) -> None:
         """Stop the study and close the tab's cluster (on disconnect; does not block)."""
