@@ -24,7 +24,7 @@ from tests.test_study_pareto import brute_force
 
 STUDY = ["--strategy", "hybrid", "--param", "alpha=0:1", "--param", "ka=5e4:2e6:log"]
 SMALL = [*STUDY, "--samples", "6", "--seeds", "2", "--duration", "2", "--road", "D"]
-FILES = ("designs.csv", "designs.parquet", "runs.csv", "runs.parquet", "pareto.html")
+FILES = ("designs.csv", "designs.parquet", "runs.csv", "runs.parquet", "pareto.html", "study.json")
 
 
 def explore(capsys: pytest.CaptureFixture[str], out: Path, *args: str) -> dict:
@@ -113,10 +113,15 @@ def test_study_files_and_agreement_with_emd_lab_sim(
     assert [int(r["design"]) for r in designs] == list(range(6))
     assert summary["pareto"] == [int(r["design"]) for r in designs if r["pareto"] == "true"]
     assert len(runs) == 12 and {int(r["seed"]) for r in runs} == set(summary["road_seeds"])
-    for row in runs[::5]:  # the run, redone by `emd-lab sim` with its parameters and seed
-        sets = [f"--set={n}={row[n]}" for n in ("alpha", "ka")]
-        args = ["--controller", "hybrid", "--road", "D", "--duration", "2", *sets]
-        assert main(["sim", *args, "--seed", row["seed"], "--json"]) == 0
+    study = json.loads((tmp_path / "study.json").read_text())
+    assert (study["strategy"], study["road"], study["duration_s"]) == ("hybrid", "D", 2.0)
+    assert study["road_seeds"] == summary["road_seeds"]
+    assert [r["name"] for r in study["ranges"]] == ["alpha", "ka"]
+    for row in runs[::5]:  # the run, redone by `emd-lab sim` from study.json and its row
+        sets = [f"--set={r['name']}={row[r['name']]}" for r in study["ranges"]]
+        args = ["--controller", study["strategy"], "--road", study["road"], *sets]
+        args += ["--duration", repr(study["duration_s"]), "--seed", row["seed"], "--json"]
+        assert main(["sim", *args]) == 0
         reference = json.loads(capsys.readouterr().out)
         for key in METRIC_KEYS:
             assert float(row[key]) == pytest.approx(reference[key], rel=1e-12, abs=1e-300), key
@@ -156,7 +161,7 @@ def test_one_and_two_workers_write_the_same_files(
     two = explore(capsys, tmp_path / "two", *args, "--workers", "2")
     assert (one["workers"], two["workers"]) == (1, 2)
     assert one["pareto"] == two["pareto"] and one["n_runs"] == two["n_runs"]
-    for name in ("designs.csv", "runs.csv"):
+    for name in ("designs.csv", "runs.csv", "study.json"):
         assert (tmp_path / "one" / name).read_bytes() == (tmp_path / "two" / name).read_bytes()
     for name in ("designs.parquet", "runs.parquet"):
         assert pq.read_table(tmp_path / "one" / name).equals(pq.read_table(tmp_path / "two" / name))

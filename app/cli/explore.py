@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from collections.abc import Callable
@@ -163,6 +164,9 @@ def run_explore(args: argparse.Namespace) -> int:
     generations = _generations(args)
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers = {args.workers} is out of range: allowed ≥ 1")
+    scheduler = args.scheduler or os.environ.get(SCHEDULER_ENV)
+    if scheduler and args.workers is not None:
+        print(f"emd-lab explore: note: --workers is ignored on {scheduler}", file=sys.stderr)
     for name in study.ignored:
         print(
             f"emd-lab explore: note: {name} does not act on {CONTROLLER_LABELS[study.strategy]}"
@@ -186,7 +190,7 @@ def run_explore(args: argparse.Namespace) -> int:
     except (EngineError, StudyError) as exc:
         raise UsageError(str(exc)) from None
     try:
-        files = write_study(args.out, result, generations=generations is not None)
+        files = write_study(args.out, result, generations)
     except OSError as exc:
         raise UsageError(f"--out {args.out!r}: {exc.strerror or exc}") from None
     wall = time.perf_counter() - t0
@@ -237,6 +241,6 @@ def _report(result: StudyResult, s: dict[str, Any], files: StudyFiles) -> str:
             f"  intervals          {s['interval']}",
             f"  Pareto set         {len(s['pareto'])} designs: {ids}",
             f"  written            {files.designs_csv.parent}/: designs.csv, designs.parquet, "
-            "runs.csv, runs.parquet, pareto.html",
+            "runs.csv, runs.parquet, pareto.html, study.json",
         ]
     )

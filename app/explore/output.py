@@ -4,7 +4,9 @@
   :func:`model.study_results.design_table`;
 * ``runs.csv`` / ``runs.parquet`` — a row per run (by id): :func:`model.study_results.run_table`;
 * ``pareto.html`` — the scatter matrix of the objectives with the Pareto set highlighted
-  (plotly.js is embedded: the file opens offline).
+  (plotly.js is embedded: the file opens offline);
+* ``study.json`` — the definition (strategy, road, duration, ranges, seeds, objectives, the
+  base parameters): with a row of ``runs.csv`` it is the ``emd-lab sim`` command of that run.
 
 CSV cells: numbers in Python's shortest round-trip form (``repr``: read back, they are the same
 floats), ``true``/``false``, an empty cell where a value is missing (a design without results).
@@ -15,6 +17,7 @@ order the runs finished in.
 from __future__ import annotations
 
 import csv
+import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,9 +28,20 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from app.explore.figures import pareto_matrix_spec
-from model.study_results import StudyResult, design_table, run_table
+from model.objectives import objectives_text
+from model.study_results import StudyResult, design_table, interval_note, run_table
 
-__all__ = ["StudyFiles", "write_study", "write_table_csv", "csv_cell"]
+__all__ = [
+    "STUDY_FORMAT",
+    "StudyFiles",
+    "study_document",
+    "write_study",
+    "write_table_csv",
+    "csv_cell",
+]
+
+
+STUDY_FORMAT = "emd-suspension-lab/study"
 
 
 @dataclass(frozen=True)
@@ -39,6 +53,29 @@ class StudyFiles:
     runs_csv: Path
     runs_parquet: Path
     pareto_html: Path
+    study_json: Path
+
+
+def study_document(result: StudyResult, generations: int | None = None) -> dict[str, Any]:
+    """The study's definition as a JSON-able dict (SI units)."""
+    s = result.study
+    return {
+        "format": STUDY_FORMAT,
+        "version": 1,
+        "strategy": s.strategy,
+        "road": s.road,
+        "duration_s": s.duration_s,
+        "settle_s": s.scenario(s.base, 0).settle,
+        "ranges": [{"name": r.name, "lo": r.lo, "hi": r.hi, "scale": r.scale} for r in s.ranges],
+        "sampler": s.sampler,
+        "samples": s.samples,
+        "generations": generations,
+        "root_seed": s.root_seed,
+        "road_seeds": list(s.road_seeds()),
+        "objectives": objectives_text(s.objectives),
+        "interval": interval_note(s.n_seeds),
+        "base": s.base.as_dict(),
+    }
 
 
 def csv_cell(value: Any) -> str:
@@ -68,10 +105,10 @@ def _write_parquet(path: Path, table: dict[str, list[Any]]) -> None:
 
 
 def write_study(
-    out_dir: str | os.PathLike[str], result: StudyResult, generations: bool = False
+    out_dir: str | os.PathLike[str], result: StudyResult, generations: int | None = None
 ) -> StudyFiles:
     """Write every file of ``result`` into ``out_dir`` (created if needed); ``generations``
-    adds the ``generation`` column of a search to the designs.
+    (of a search) adds the ``generation`` column to the designs.
 
     Raises
     ------
@@ -86,8 +123,9 @@ def write_study(
         runs_csv=out / "runs.csv",
         runs_parquet=out / "runs.parquet",
         pareto_html=out / "pareto.html",
+        study_json=out / "study.json",
     )
-    designs = design_table(result, generations=generations)
+    designs = design_table(result, generations=generations is not None)
     runs = run_table(result)
     write_table_csv(files.designs_csv, designs)
     _write_parquet(files.designs_parquet, designs)
@@ -95,4 +133,6 @@ def write_study(
     _write_parquet(files.runs_parquet, runs)
     figure = go.Figure(pareto_matrix_spec(result))
     figure.write_html(files.pareto_html, include_plotlyjs=True, full_html=True)
+    document = json.dumps(study_document(result, generations), indent=2, allow_nan=False)
+    files.study_json.write_text(document + "\n", encoding="utf-8")
     return files
