@@ -22,14 +22,16 @@ finish in. Progress comes from ``distributed.as_completed(..., with_results=True
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import functools
 import math
 import os
+import signal
 import tempfile
 import threading
 import uuid
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 from distributed import Client, LocalCluster, as_completed
@@ -141,6 +143,24 @@ def _writable(path: str) -> bool:
     return os.access(path, os.W_OK | os.X_OK)
 
 
+@contextlib.contextmanager
+def _children_ignore_sigint() -> Iterator[None]:
+    """Processes started in this block inherit SIGINT ignored (in the main thread only).
+
+    A Ctrl-C in a terminal reaches the whole process group; the workers would print
+    tracebacks, while this process cancels the study and closes them itself. SIGINT is ignored
+    here too while the cluster starts (~1–2 s).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 class Engine:
     """A Dask client for studies: embedded cluster or an existing scheduler.
 
@@ -192,16 +212,17 @@ class Engine:
             if self.scheduler:
                 self._client = Client(self.scheduler, timeout=self.connect_timeout_s)
             else:
-                self._cluster = LocalCluster(
-                    n_workers=self.requested_workers,
-                    threads_per_worker=1,
-                    processes=True,
-                    dashboard_address=None,
-                    # the scheduler's health/metrics HTTP server on a free local port, not
-                    # 8787 (taken by a second cluster: a warning, then a random port anyway)
-                    scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
-                    env=worker_environment(),
-                )
+                with _children_ignore_sigint():
+                    self._cluster = LocalCluster(
+                        n_workers=self.requested_workers,
+                        threads_per_worker=1,
+                        processes=True,
+                        dashboard_address=None,
+                        # the scheduler's health/metrics HTTP server on a free local port, not
+                        # 8787 (taken by a second cluster: a warning, then a random port anyway)
+                        scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
+                        env=worker_environment(),
+                    )
                 self._client = Client(self._cluster)
         except (OSError, ValueError, TimeoutError) as exc:
             self.close()
