@@ -194,6 +194,29 @@ def measure_frames(tab: DashboardPage, server: ServerProcess, seconds: float = 5
     return result
 
 
+def pin_reference(tab: DashboardPage) -> None:
+    """Pin the design on screen: every later plot has ghosts, the 3D view a second car."""
+    n = tab.update_number()
+    tab.page.get_by_role("button", name="Pin as reference", exact=True).click()
+    tab.wait_settled(after=n)
+
+
+def start_study(tab: DashboardPage) -> None:
+    """Start a long Explore study (4096 designs × 3 seeds) and return to the time domain."""
+    tab.show_tab("Explore")
+    box = tab.number_box("designs [–]")
+    box.fill("4096")
+    box.press("Enter")
+    tab.page.get_by_role("button", name="Run study", exact=True).click()
+    tab.page.get_by_role("button", name="Cancel", exact=True).wait_for(timeout=30_000)
+    tab.page.wait_for_function(
+        """() => [...document.querySelectorAll('.js-plotly-plot')].some(g => g.layout &&
+             g.layout.meta && g.layout.meta.kind === 'explore' && g.layout.meta.done > 0)""",
+        timeout=60_000,
+    )
+    tab.show_tab("Time domain")
+
+
 def measure_leak(server: ServerProcess, cycles: int = 100) -> dict[str, float]:
     """Threads and RSS of the server around ``cycles`` headless connect/disconnect cycles."""
     import psutil
@@ -225,6 +248,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--trials", type=int, default=15, help="key presses per slider")
     parser.add_argument("--playing", action="store_true", help="keep the animation running")
     parser.add_argument("--cycles", type=int, default=100, help="connect/disconnect cycles")
+    parser.add_argument(
+        "--pinned", action="store_true", help="pin a reference first (ghosts, second car)"
+    )
+    parser.add_argument(
+        "--study", action="store_true", help="measure while an Explore study runs in the tab"
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args(argv)
     if not chromium_available():
@@ -244,6 +273,11 @@ def main(argv: list[str] | None = None) -> int:
                 tab = DashboardPage(context.new_page()).open(server.url, pause=not args.playing)
                 report["page_load_to_first_result_s"] = time.monotonic() - t0
                 tab.page.evaluate(_INSTRUMENT_JS)
+                if args.pinned:
+                    pin_reference(tab)
+                if args.study:
+                    start_study(tab)
+                report["pinned"], report["study"] = args.pinned, args.study
                 latencies: dict[str, dict[str, list[float]]] = {}
                 for label in ("R [Ω]", "L_i [mH]", "speed [km/h]"):
                     latencies[label] = measure_latencies(tab, label, args.trials)
@@ -280,7 +314,9 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(report, indent=2))
         return 0
     lat = report["latency_ms"]
-    print(f"animation during latency runs: {report['animation']}")
+    extras = [name for name in ("pinned", "study") if report[name]]
+    print(f"animation during latency runs: {report['animation']}" + "".join(
+        f", {name}" for name in extras))  # fmt: skip
     print(f"page load to first complete result: {report['page_load_to_first_result_s']:.1f} s")
     print(
         f"slider → frequency-domain plots drawn: median {lat['frequency_domain_median']:.0f} ms "

@@ -1,4 +1,5 @@
-"""The ``emd-lab`` command: ``freq``, ``sim``, ``reproduce`` and ``serve`` (the default).
+"""The ``emd-lab`` command: ``freq``, ``sim``, ``reproduce``, ``explore`` and ``serve`` (the
+default).
 
 Bad input ends with exit status 2 and one line on stderr naming what is wrong; never a traceback.
 """
