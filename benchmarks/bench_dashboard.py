@@ -6,7 +6,8 @@ Starts ``emd-lab serve`` on a free port and measures, in the page:
 
 * **slider → plot latency**: from a click on a slider's track (a capture-phase
   ``pointerdown`` listener, ``performance.now()``) to the end of ``Plotly.react`` drawing the
-  figures of the new generation: both Bode and PSD (frequency domain), E(t) (time domain).
+  figures of the new generation: the analytic Bode and PSD curves (frequency domain; figures
+  marked ``meta.stage == "frequency"``), E(t) (time domain).
   Sliders R, L_i and speed (R re-simulates one strategy, L_i and speed all three). A click,
   not an arrow key: viser's camera also reacts to arrow keys pressed on a slider thumb;
 * **drag**: a 2 s mouse drag across the R slider; time from ``mouseup`` to the final state
@@ -72,7 +73,7 @@ _INSTRUMENT_JS = """
     const out = orig.apply(this, arguments);
     const meta = (layout && layout.meta) || {};
     Promise.resolve(out).then(() => window.__bench.draws.push(
-      {t: performance.now(), kind: meta.kind, gen: meta.gen}));
+      {t: performance.now(), kind: meta.kind, gen: meta.gen, stage: meta.stage}));
     return out;
   };
   document.addEventListener('pointerdown', () => window.__bench.keys.push(performance.now()), true);
@@ -114,8 +115,14 @@ def measure_latencies(tab: DashboardPage, label: str, trials: int) -> dict[str, 
         presses = page.evaluate("(t0) => window.__bench.keys.filter(t => t >= t0)", t_before)
         press = presses[0] if presses else t_before
         draws = [d for d in _draws_after(page, press) if (d["gen"] or 0) > gen0]
-        # every frequency-domain plot the event changed (speed leaves the Bode plot alone)
-        firsts = [min((d["t"] for d in draws if d["kind"] == k), default=None) for k in FREQ]
+        # every frequency-domain plot the event changed (speed leaves the Bode plot's analytic
+        # curves alone); a plot redrawn later with simulated data (meta.stage "time": the
+        # Welch PSDs, Ĥ in the Bode plot) is a time-domain result
+        firsts = [
+            min((d["t"] for d in draws if d["kind"] == k and d.get("stage") != "time"),
+                default=None)
+            for k in FREQ
+        ]  # fmt: skip
         drawn = [t for t in firsts if t is not None]
         volt = [d["t"] for d in draws if d["kind"] == "voltage"]
         if drawn:

@@ -48,7 +48,7 @@ def _traces(spec: dict, prefix: str) -> list[dict]:
 def test_psd_welch_lies_over_the_analytic_psd_of_the_same_model(passive) -> None:
     freq, time = passive
     spec = psd_figure(freq, time, gen=7).spec
-    assert spec["layout"]["meta"] == {"kind": "psd", "gen": 7}
+    assert spec["layout"]["meta"] == {"kind": "psd", "gen": 7, "stage": "time"}
     modified = frequency_panel(SuspensionParams(), road_spectrum("C"), freq_hz=freq.paper.freq_hz,
                                model="modified")  # fmt: skip
     analytic = _traces(spec, "modified model")
@@ -92,7 +92,7 @@ def test_psd_of_a_semi_active_strategy_shows_the_r_min_r_max_band(hybrid) -> Non
 def test_bode_holds_both_models_and_the_estimate(passive, hybrid) -> None:
     freq, time = passive
     spec = bode_figure(freq, time, gen=3).spec
-    assert spec["layout"]["meta"] == {"kind": "bode", "gen": 3}
+    assert spec["layout"]["meta"] == {"kind": "bode", "gen": 3, "stage": "time"}
     groups = {t["legendgroup"] for t in spec["data"]}
     assert {"paper", "modified", "estimate"} <= groups
     assert len(spec["data"]) > 6, "more than the three Section 2 curves (magnitude + phase)"

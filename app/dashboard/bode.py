@@ -3,8 +3,8 @@ animated strategy's simulation — each curve says in the legend which model it 
 
 * solid: the paper's Section 2 PEMSS at R (EMD mass on the wheel, no k_a; MODEL.md §2);
 * dashed: the modified model of the simulation (k_a in series, m_EMD between, E = 0;
-  MODEL.md §2b) at the PEMSS's R — or, for a semi-active strategy, a band between R_min and
-  R_max, the range its controller sets;
+  MODEL.md §2b) at the PEMSS's R — or, for a semi-active strategy, a magnitude band between
+  R_min and R_max, the range its controller sets;
 * dots: Ĥ = P_zg,x/P_zg,zg of the animated strategy's run where its coherence γ² > 0.9
   (where the run behaves linearly);
 * grey: the pinned reference's modified-model curves, under the current ones.
@@ -40,7 +40,7 @@ __all__ = ["BODE_LAYOUT", "COHERENCE_MIN", "bode_figure"]
 
 COHERENCE_MIN = 0.9
 """Ĥ is drawn where γ² exceeds this."""
-_ESTIMATE_POINTS = 60  # per H: dots at most, spread evenly on the log axis
+_ESTIMATE_POINTS = 40  # per H: dots at most, spread evenly on the log axis (each is an SVG node)
 _H_NAMES = ("H1 body acc./z_g", "H2 susp. travel/z_g", "H3 tyre defl./z_g")
 _MAG, _PHASE = ("x", "y"), ("x2", "y2")
 
@@ -76,8 +76,6 @@ def _curves(
         label = f"{model}: {name}" if named else title
         common: dict[str, Any] = {"legendgroup": group, "line": {"color": color, **style}}
         entry: dict[str, Any] = {"showlegend": named or k == 0}
-        if entry["showlegend"]:
-            entry["legendgrouptitle"] = {"text": title}
         out.append(line_trace(f, f32(decibels(h)), label, _MAG, **common, **entry))
         out.append(line_trace(f, f32(np.degrees(np.angle(h))), label, _PHASE, **common,
                               showlegend=False))  # fmt: skip
@@ -85,22 +83,18 @@ def _curves(
 
 
 def _band(low: FrequencyPanel, high: FrequencyPanel, title: str) -> list[dict[str, Any]]:
-    """Filled band between the curves of two panels (magnitude and phase), one entry."""
+    """Filled magnitude band between the curves of two panels, one legend entry."""
     f = f32(np.concatenate([low.freq_hz, low.freq_hz[::-1]]))
     out = []
     for k, (a, b, color) in enumerate(
         zip(_responses(low), _responses(high), H_COLORS, strict=True)
     ):
-        for axes, part in ((_MAG, decibels), (_PHASE, lambda h: np.degrees(np.angle(h)))):
-            y = f32(np.concatenate([part(a), part(b)[::-1]]))
-            trace = line_trace(
-                f, y, title, axes, legendgroup="modified", fill="toself", opacity=0.35,
-                line={"color": color, "width": 0.8, "dash": "dash"}, hoverinfo="skip",
-                showlegend=k == 0 and axes == _MAG,
-            )  # fmt: skip
-            if trace["showlegend"]:
-                trace["legendgrouptitle"] = {"text": "modified model (simulated system), E = 0"}
-            out.append(trace)
+        y = f32(np.concatenate([decibels(a), decibels(b)[::-1]]))
+        out.append(line_trace(
+            f, y, title, _MAG, legendgroup="modified", fill="toself", opacity=0.35,
+            line={"color": color, "width": 0.8, "dash": "dash"}, hoverinfo="skip",
+            showlegend=k == 0,
+        ))  # fmt: skip
     return out
 
 
@@ -120,8 +114,6 @@ def _estimated(time: TimeOutputs) -> list[dict[str, Any]]:
         f = f32(est.freq_hz[keep])
         marker = {"mode": "markers", "marker": {"color": color, "size": 4, "symbol": "circle"}}
         entry = {"showlegend": k == 0, "legendgroup": "estimate"}
-        if k == 0:
-            entry["legendgrouptitle"] = {"text": "estimated from the simulation"}
         out.append(line_trace(f, f32(decibels(h[keep])), title, _MAG, **marker, **entry))
         out.append(line_trace(f, f32(np.degrees(np.angle(h[keep]))), title, _PHASE, **marker,
                               legendgroup="estimate", showlegend=False))  # fmt: skip
@@ -153,8 +145,13 @@ def bode_figure(
     time: TimeOutputs | None,
     gen: int = 0,
     pinned: FrequencyOutputs | None = None,
+    stage: str | None = None,
 ) -> PrebuiltFigure:
-    """The Bode plot of the scenario (see the module docstring); ``time`` adds Ĥ."""
+    """The Bode plot of the scenario (see the module docstring); ``time`` adds Ĥ.
+
+    ``stage`` (``layout.meta.stage``): the recompute stage that sends the figure; by default
+    ``"time"`` with Ĥ, else ``"frequency"``.
+    """
     data = _ghost(pinned.animated) if pinned is not None else []
     data += _curves(freq.paper, "paper", f"Section 2 PEMSS (paper), R = {freq.r_ohm:g} Ω",
                     {"width": 1.6}, named=True)  # fmt: skip
@@ -168,4 +165,5 @@ def bode_figure(
                         named=False)  # fmt: skip
     if time is not None:
         data += _estimated(time)
-    return figure(data, stamped(BODE_LAYOUT, gen))
+    stage = stage or ("time" if time is not None else "frequency")
+    return figure(data, stamped(BODE_LAYOUT, gen, stage))

@@ -2,7 +2,10 @@
 
 :class:`Display` holds the results on screen (frequency domain, time domain, the convergence
 check, a pinned reference) and sends a view only when its content key changes
-(:class:`ShownKeys`). The session hands it results; the animator draws through
+(:class:`ShownKeys`). The session hands it results in three stages — the analytic curves
+(:meth:`Display.show_frequency`), the simulation (:meth:`Display.show_time`: the cars, E(t),
+the readout), then the run's spectra, Ĥ and energy flow (:meth:`Display.show_spectra`) — so
+the browser draws first what a slider moves first; the animator draws through
 :meth:`Display.draw_frame`. With a pin, every plot gets the pinned design's curves as grey
 ghosts, the readout the signed differences, and the 3D view a second, translucent car beside
 the first that rides the same road from the same clock.
@@ -110,28 +113,67 @@ class Display:
         self.pin: Pin | None = None
         self._checks: tuple[TimeOutputs, dict[str, dict[str, float]]] | None = None
         self._time_gen = 0
+        self._bode_curves: Hashable = None  # the analytic curves on screen (bode_key, pin)
 
     # ------------------------------------------------------------------ results in
-    def show_frequency(self, gen: int, freq: FrequencyOutputs) -> None:
-        """A new frequency-domain result: send the Bode and PSD plots if they changed."""
+    def show_frequency(self, gen: int, freq: FrequencyOutputs, time_key: Hashable) -> None:
+        """Stage 1, a new frequency-domain result: the analytic curves of the Bode and PSD
+        plots. Simulated data on screen stay only if the new run will be the same
+        (``time_key``, :func:`app.dashboard.pipeline.time_key`); else they are left out until
+        the new run lands (they belong to another system)."""
         with self.lock:
             self.freq = freq
-            self._send(gen, time_domain=False)
+            time = self.time if self.time is not None and self.time.key == time_key else None
+            estimate = time.run_keys[time.selected] if time is not None else None
+            pin = self._pin_key()
+            # Unchanged curves stay as they are (Ĥ of the new run replaces their dots in stage 3).
+            curves = (freq.bode_key, pin)
+            if curves != self._bode_curves and self._shown.changed("bode", (*curves, estimate)):
+                self._bode_curves = curves
+                self._views.bode.figure = bode_figure(
+                    freq, time, gen, pinned=self.pin.freq if self.pin else None, stage="frequency"
+                )
+            if self._shown.changed("psd", (freq.psd_key, time.key if time else None, pin)):
+                self._views.psd.figure = psd_figure(
+                    freq, time, gen, pinned=self.pin.time if self.pin and time else None,
+                    stage="frequency",
+                )  # fmt: skip
 
     def show_time(self, gen: int, time: TimeOutputs, pin: Pin | None) -> None:
-        """A new time-domain result (and the pin on its road): send what changed, E(t) first."""
+        """Stage 2, a new time-domain result (and the pin on its road): the 3D cars, E(t) and
+        the readout."""
         with self.lock:
             self.time = time
             if self.pin is not None and pin is not None and pin.number == self.pin.number:
                 self.pin = pin
-            self._send(gen, time_domain=True)
+            self._send_scene(gen, time, self.pin)
+            self._send_readout()
+
+    def show_spectra(self, gen: int) -> None:
+        """Stage 3, sent once E(t) is drawn: the run's Welch PSDs over the analytic ones, its
+        Ĥ in the Bode plot, and the energy flow."""
+        with self.lock:
+            freq, time, pin = self.freq, self.time, self.pin
+            if freq is None or time is None:
+                return
+            pinned = pin.time if pin is not None else None
+            if self._shown.changed("psd", (freq.psd_key, time.key, self._pin_key())):
+                self._views.psd.figure = psd_figure(freq, time, gen, pinned=pinned)
+            estimate = time.run_keys[time.selected]
+            if self._shown.changed("bode", (freq.bode_key, self._pin_key(), estimate)):
+                self._bode_curves = (freq.bode_key, self._pin_key())
+                self._views.bode.figure = bode_figure(
+                    freq, time, gen, pinned=pin.freq if pin else None
+                )
+            if self._shown.changed("energy", (time.key, self._pin_key())):
+                self._views.energy.figure = energy_figure(time, gen, pinned=pinned)
 
     def show_checks(self, gen: int, time: TimeOutputs, checks: dict[str, dict[str, float]]) -> None:
         """The convergence check of ``time`` (dropped if another result landed meanwhile)."""
         with self.lock:
             if self.time is time:
                 self._checks = (time, checks)
-                self._send(gen, time_domain=True)
+                self._send_readout()
 
     def set_pin(self, pin: Pin | None) -> None:
         """Pin a reference (shown with the next result), or clear it (None)."""
@@ -157,32 +199,25 @@ class Display:
     def _scenes(self) -> list[QuarterCarScene]:
         return [self.scene] + ([self._pinned_scene] if self._pinned_scene is not None else [])
 
-    def _send(self, gen: int, time_domain: bool) -> None:
-        """Send every view whose content key changed (lock held)."""
-        freq, time, pin, v = self.freq, self.time, self.pin, self._views
-        pin_key = pin.key if pin is not None else None
-        if time_domain and time is not None:
-            self._send_scene(gen, time, pin)
-        psd_key = (freq.psd_key if freq else None, time.key if time else None, pin_key)
-        if self._shown.changed("psd", psd_key):
-            v.psd.figure = psd_figure(freq, time, gen, pinned=pin.time if pin else None)
-        estimate_key = time.run_keys[time.selected] if time is not None else None
-        if freq is not None and self._shown.changed("bode", (freq.bode_key, estimate_key, pin_key)):
-            v.bode.figure = bode_figure(freq, time, gen, pinned=pin.freq if pin else None)
-        if not time_domain or time is None:
+    def _pin_key(self) -> Hashable:
+        return self.pin.key if self.pin is not None else None
+
+    def _send_readout(self) -> None:
+        """The metrics readout and, once the facts are there, the About tab (lock held)."""
+        time = self.time
+        if time is None:
             return
-        if self._shown.changed("energy", (time.key, pin_key)):
-            v.energy.figure = energy_figure(time, gen, pinned=pin.time if pin else None)
         facts = self._facts()
         checks = self._checks[1] if self._checks is not None and self._checks[0] is time else None
-        markdown = metrics_markdown(freq, time, facts, pinned=pin.time if pin else None,
-                                    checks=checks)  # fmt: skip
+        pinned = self.pin.time if self.pin is not None else None
+        markdown = metrics_markdown(self.freq, time, facts, pinned=pinned, checks=checks)
         if self._shown.changed("metrics", markdown):
-            v.metrics.content = markdown
+            self._views.metrics.content = markdown
         if facts is not None and self._shown.changed("about", True):
-            v.about.content = about_markdown(facts)
+            self._views.about.content = about_markdown(facts)
 
     def _send_scene(self, gen: int, time: TimeOutputs, pin: Pin | None) -> None:
+        """Both cars (lock held)."""
         exaggeration = float(self._controls.exaggeration.value)
         if self._shown.changed("run", time.key):
             self._time_gen = gen
@@ -205,7 +240,7 @@ class Display:
         time, pin = self.time, self.pin
         if time is None:
             return
-        key = (time.key, pin.key if pin else None, round(cursor_s, 2))
+        key = (time.key, self._pin_key(), round(cursor_s, 2))
         if self._shown.changed("voltage", key):
             self._views.voltage.figure = voltage_figure(
                 time, cursor_s, self._time_gen, pinned=pin.time if pin else None

@@ -72,8 +72,11 @@ def build_views(gui: viser.GuiApi, facts: ModelFacts | None) -> DashboardViews:
         psd = gui.add_plotly(placeholder(PSD_LAYOUT), aspect=0.9)
     with time_panel.add_tab("Time domain", icon=Icon.BOLT):
         voltage = gui.add_plotly(placeholder(VOLTAGE_LAYOUT), aspect=0.5)
-        energy = gui.add_plotly(placeholder(ENERGY_LAYOUT), aspect=0.42)
         metrics = gui.add_markdown("*computing…*")
+    with time_panel.add_tab("Energy flow", icon=Icon.CHART_SANKEY):
+        # its own tab: visible beside E(t), the Sankey diagram added ~8 ms to the median
+        # slider → plot latency (bench_dashboard.py)
+        energy = gui.add_plotly(placeholder(ENERGY_LAYOUT), aspect=0.6)
     with time_panel.add_tab("Paper", icon=Icon.FILE_TEXT):
         paper_status = gui.add_markdown(PAPER_COMPUTING)
         paper_buttons = gui.add_button_group(

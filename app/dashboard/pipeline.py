@@ -45,6 +45,7 @@ __all__ = [
     "compute_frequency",
     "compute_time",
     "verify_time",
+    "time_key",
 ]
 
 DISPLAY_FREQ_HZ = np.logspace(-1.0, 2.0, 241)
@@ -105,6 +106,11 @@ def _run_key(scenario: Scenario, controller: str) -> Hashable:
     return (controller, values, _road_key(scenario), scenario.settle)
 
 
+def time_key(scenario: Scenario) -> Hashable:
+    """The content key :func:`compute_time` will give ``scenario``'s result (no simulation)."""
+    return (scenario.controller, *(_run_key(scenario, n) for n in CONTROLLER_NAMES))
+
+
 @dataclass(frozen=True)
 class FrequencyOutputs:
     """Frequency-domain results of one scenario: the paper's model and the modified one.
@@ -162,11 +168,13 @@ def compute_frequency(scenario: Scenario) -> FrequencyOutputs:
     spectrum = road_spectrum(scenario.road if has_psd else "smooth-highway")
     p = scenario.params
 
-    def panel(params: SuspensionParams, model: ModelName) -> FrequencyPanel:
-        return frequency_panel(params, spectrum, freq_hz=DISPLAY_FREQ_HZ, model=model)
+    def panel(params: SuspensionParams, model: ModelName, every: int = 1) -> FrequencyPanel:
+        return frequency_panel(params, spectrum, freq_hz=DISPLAY_FREQ_HZ[::every], model=model)
 
     bounds_ohm = (p.R_min, p.R_max) if scenario.controller != "passive" else ()
-    bounds = tuple(panel(p.replace(R=r), "modified") for r in bounds_ohm)
+    # the bands need no more than every other frequency (half the bytes and SVG vertices)
+    bounds = tuple(panel(p.replace(R=r), "modified", every=2) for r in bounds_ohm)
+    modified = panel(p, "modified", every=1 if not bounds_ohm else 4)  # for its RI then
     bode_key = (
         _params_key(p, _NOT_PASSIVE_FREQ),
         _params_key(p, _NOT_MODIFIED_FREQ),
@@ -175,7 +183,7 @@ def compute_frequency(scenario: Scenario) -> FrequencyOutputs:
     psd_key = (bode_key, scenario.road, p.speed) if has_psd else ("no PSD", bode_key)
     return FrequencyOutputs(
         paper=panel(p, "paper"),
-        modified=panel(p, "modified"),
+        modified=modified,
         bounds=bounds,
         has_road_psd=has_psd,
         r_ohm=p.R,
@@ -370,7 +378,9 @@ def compute_time(
         speed_m_s=scenario.params.speed,
         road_label=scenario.road_profile().name,
         run_keys=keys,
-        key=(scenario.controller, *(keys[n] for n in CONTROLLER_NAMES if n in keys)),
+        key=time_key(scenario)
+        if not selected_only
+        else (scenario.controller, keys[scenario.controller]),
         road_key=_road_key(scenario),
     )
 

@@ -80,10 +80,15 @@ def log_x(anchor: str, title: str | None = None, **extra: Any) -> dict[str, Any]
     return axis
 
 
-def stamped(template: Mapping[str, Any], gen: int) -> dict[str, Any]:
-    """A copy of a layout template with ``meta.gen = gen``."""
+def stamped(template: Mapping[str, Any], gen: int, stage: str = "time") -> dict[str, Any]:
+    """A copy of a layout template with ``meta.gen = gen`` and ``meta.stage = stage``.
+
+    ``stage`` says which result the figure shows: ``"frequency"`` (the analytic models only)
+    or ``"time"`` (it also holds results of the simulation).
+    """
     layout = copy.deepcopy(dict(template))
     layout["meta"]["gen"] = int(gen)
+    layout["meta"]["stage"] = stage
     return layout
 
 

@@ -77,10 +77,7 @@ def _outputs(panel: FrequencyPanel) -> tuple[NDArray[np.float64], ...]:
 
 
 def _entry(group: str, title: str, first: bool) -> dict[str, Any]:
-    entry: dict[str, Any] = {"legendgroup": group, "showlegend": first, "name": title}
-    if first:
-        entry["legendgrouptitle"] = {"text": title.split(":")[0]}
-    return entry
+    return {"legendgroup": group, "showlegend": first, "name": title}
 
 
 def _analytic(freq: FrequencyOutputs) -> list[dict[str, Any]]:
@@ -154,9 +151,11 @@ def psd_figure(
     time: TimeOutputs | None,
     gen: int = 0,
     pinned: TimeOutputs | None = None,
+    stage: str | None = None,
 ) -> PrebuiltFigure:
-    """The PSD plot of the scenario (see the module docstring)."""
-    layout = stamped(PSD_LAYOUT, gen)
+    """The PSD plot of the scenario (see the module docstring); ``stage`` as for
+    :func:`app.dashboard.bode.bode_figure` (``"time"`` with Welch PSDs by default)."""
+    layout = stamped(PSD_LAYOUT, gen, stage or ("time" if time is not None else "frequency"))
     data = _analytic(freq) if freq is not None and freq.has_road_psd else []
     _fit_ranges(layout, data)
     if pinned is not None:

@@ -57,6 +57,7 @@ from app.dashboard.pipeline import (
     TimeOutputs,
     compute_frequency,
     compute_time,
+    time_key,
     verify_time,
 )
 from app.dashboard.worker import RecomputeWorker
@@ -325,11 +326,17 @@ class ClientSession:
             self._show_error(f"internal error ({type(exc).__name__}: {exc})", gen)
             raise
         finally:
-            with self._request_lock:
-                if is_current():  # every plot of the newest request is sent: resume
-                    self.animator.release()
+            self._release(is_current)
         if landed is not None and isinstance(request, Scenario):
             self._verify(gen, request, landed, is_current)
+
+    def _release(self, is_current: Callable[[], bool]) -> None:
+        """End the animation's hold if no newer request holds it: at once when paused (one
+        frame to redraw, best before the next control event), else after the grace that lets
+        the browser draw the plots first."""
+        with self._request_lock:
+            if is_current():
+                self.animator.release(None if self.animator.playing else 0.0)
 
     def _compute_and_show(
         self, gen: int, scenario: Scenario, is_current: Callable[[], bool]
@@ -342,7 +349,7 @@ class ClientSession:
             self._show_error(f"the frequency-domain model failed: {exc}", gen)
             return None
         t1 = time.perf_counter()
-        self.display.show_frequency(gen, freq)
+        self.display.show_frequency(gen, freq, time_key(scenario))
         self.client.flush()  # send now, not at the end of viser's 1/60 s message window
         sent = time.monotonic()
         self.timings_ms["frequency"] = 1e3 * (t1 - t0)
@@ -368,6 +375,9 @@ class ClientSession:
         self.client.flush()
         self.timings_ms["time"] = 1e3 * (t3 - t2)
         self._show_ok(gen)
+        if self.worker.wait_newer(gen, self.FREQUENCY_FIRST_S):  # E(t) is drawn meanwhile
+            self.display.show_spectra(gen)
+            self.client.flush()
         return result
 
     def _verify(

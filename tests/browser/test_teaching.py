@@ -29,13 +29,24 @@ def _visible_labels(tab: DashboardPage) -> set[str]:
     return {t.strip() for t in tab.page.locator("label:visible").all_inner_texts()}
 
 
-def _energy_meta(tab: DashboardPage) -> dict:
-    return tab.page.evaluate(
+def _energy_meta(tab: DashboardPage, flows: int) -> dict:
+    """The energy-flow plot as drawn (its tab shown meanwhile), once it has ``flows`` Sankeys."""
+    tab.show_tab("Energy flow")
+    tab.page.wait_for_function(
+        """(n) => [...document.querySelectorAll('.js-plotly-plot')].some(g => g.layout &&
+             g.layout.meta && g.layout.meta.kind === 'energy' && g.data.length === n)""",
+        arg=flows,
+        timeout=10_000,
+    )
+    meta = tab.page.evaluate(
         """() => { const gd = [...document.querySelectorAll('.js-plotly-plot')]
              .find(g => g.layout && g.layout.meta && g.layout.meta.kind === 'energy');
            return gd ? {meta: gd.layout.meta, n: gd.data.length,
-                        values: gd.data.map(t => t.link.value)} : null; }"""
+                        values: gd.data.map(t => t.link.value),
+                        note: gd.layout.annotations[0].text} : null; }"""
     )
+    tab.show_tab("Time domain")
+    return meta
 
 
 def test_each_event_road_shows_its_boxes_and_changes_the_plots(shared_tab: DashboardPage) -> None:
@@ -111,7 +122,8 @@ def test_pin_ghosts_differences_second_car_and_clear(shared_tab: DashboardPage) 
     n = tab.update_number()
     page.get_by_role("button", name="Pin as reference", exact=True).click()
     n = tab.wait_settled(after=n)
-    assert _changed_share(alone, _canvas(tab)) > 0.005, "no second car in the 3D view"
+    # the pinned car and its road change ~7 % of the canvas; rendering noise alone ≲ 2 %
+    assert _changed_share(alone, _canvas(tab)) > 0.04, "no second car in the 3D view"
     assert page.get_by_text(re.compile("^Pinned:")).count() >= 1
     _set(tab, "k_a [kN/m]", "120")  # a box, not arrow keys: those also move viser's camera
     n = tab.wait_settled(after=n)
@@ -122,7 +134,7 @@ def test_pin_ghosts_differences_second_car_and_clear(shared_tab: DashboardPage) 
     rows = table.locator("tr").all_inner_texts()
     assert len(rows) == 6, rows  # header + ΔRI, ΔMST, ΔMTD, ΔE, Δ harvested energy
     assert all(re.search(r"[+-]\d", r) and "%" in r for r in rows[1:]), rows
-    energy = _energy_meta(tab)
+    energy = _energy_meta(tab, flows=2)
     assert energy is not None and energy["n"] == 2, "the pinned design's energy flow beside"
     _set(tab, "k_a [kN/m]", "200")
     n = tab.wait_settled(after=n)
@@ -132,14 +144,14 @@ def test_pin_ghosts_differences_second_car_and_clear(shared_tab: DashboardPage) 
     for kind in ("bode", "psd", "voltage"):
         assert not trace_hashes(snap, kind, "pinned"), f"ghosts left in the {kind} plot"
     assert page.locator("table").filter(has_text="current − pinned").count() == 0
-    assert _energy_meta(tab)["n"] == 1
-    assert _changed_share(alone, _canvas(tab)) < 0.002, "the second car is still there"
+    assert _energy_meta(tab, flows=1)["n"] == 1
+    assert _changed_share(alone, _canvas(tab)) < 0.025, "the second car is still there"
 
 
 def test_energy_flows_add_up_to_the_input_within_the_balance_error(
     shared_tab: DashboardPage,
 ) -> None:
-    energy = _energy_meta(shared_tab)
+    energy = _energy_meta(shared_tab, flows=1)
     assert energy is not None
     flows = energy["meta"]["flows"][0]
     drawn = energy["values"][0]
@@ -148,5 +160,4 @@ def test_energy_flows_add_up_to_the_input_within_the_balance_error(
     error = flows["mechanical_in_j"] - sum(drawn)
     assert error == pytest.approx(flows["balance_error_j"], abs=1e-9)
     assert abs(error) <= 1e-4 * flows["mechanical_in_j"], "the balance closes"
-    text = shared_tab.page.get_by_text(re.compile("balance error")).first.text_content() or ""
-    assert "of the input" in text
+    assert "of the input" in energy["note"]
