@@ -89,6 +89,39 @@ def test_the_cluster_has_one_single_threaded_worker_per_requested_process(engine
     assert [w["nthreads"] for w in info.values()] == [1]
 
 
+def _worker_logs(messages: list[str]) -> list[str]:
+    """On the worker: log ``messages`` to distributed.worker and return those that pass."""
+    import logging
+
+    logger = logging.getLogger("distributed.worker")
+    kept: list[str] = []
+
+    class Keep(logging.Handler):
+        def emit(self, record: logging.LogRecord) -> None:
+            kept.append(record.getMessage())
+
+    handler = Keep()
+    logger.addHandler(handler)
+    try:
+        for message in messages:
+            logger.error(message)
+    finally:
+        logger.removeHandler(handler)
+    return kept
+
+
+def test_embedded_workers_drop_only_the_heartbeat_record_of_a_closing_cluster(
+    engine: Engine,
+) -> None:
+    messages = [
+        "Failed to communicate with scheduler during heartbeat.",
+        "Unexpected exception during heartbeat. Closing worker.",
+        "Compute Failed",
+    ]
+    (kept,) = engine.client.run(_worker_logs, messages).values()
+    assert kept == messages[1:]
+
+
 @pytest.mark.parametrize("duration", [1.5, 2.0, 10.0, 60.0, 600.0])
 def test_a_task_holds_at_least_100_ms_of_runs(duration: float) -> None:
     n = runs_per_task(duration)
