@@ -178,7 +178,7 @@ class HeadlessTab:
         if isinstance(content, str) and _UPDATE_RE.search(content):
             self.status = content
         figure = props.get("_plotly_json_str")
-        if isinstance(figure, str):
+        if isinstance(figure, str) and figure:  # "" is viser's empty plot (a new element)
             fig = msgspec.json.decode(figure)
             kind = (fig.get("layout", {}).get("meta") or {}).get("kind")
             if kind:
