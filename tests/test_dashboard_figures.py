@@ -114,6 +114,32 @@ def test_bode_holds_both_models_and_the_estimate(passive, hybrid) -> None:
     assert any(t.get("fill") == "toself" for t in semi["data"] if t["legendgroup"] == "modified")
 
 
+def test_pinned_ghosts_are_one_trace_per_subplot_holding_each_curve(passive, hybrid) -> None:
+    freq, time = passive
+    pinned_freq, pinned_time = hybrid
+    bode = bode_figure(freq, time, pinned=pinned_freq).spec["data"]
+    ghosts = [t for t in bode if t["legendgroup"] == "pinned"]
+    assert sorted(t["yaxis"] for t in ghosts) == ["y", "y2"]
+    assert [t["showlegend"] for t in ghosts] == [True, False]
+    magnitude = _decode(next(t for t in ghosts if t["yaxis"] == "y")["y"]).astype(float)
+    pieces = np.split(magnitude, np.flatnonzero(np.isnan(magnitude)))
+    pieces = [pieces[0]] + [q[1:] for q in pieces[1:]]
+    panels = pinned_freq.animated
+    expected = [
+        20 * np.log10(np.abs(h))
+        for panel in panels
+        for h in (panel.response.h1, panel.response.h2, panel.response.h3)
+    ]
+    assert len(pieces) == len(expected) == 3 * len(panels)
+    for got, want in zip(pieces, expected, strict=True):
+        np.testing.assert_allclose(got, want, rtol=1e-5, atol=1e-4)
+    psd = psd_figure(freq, time, pinned=pinned_time).spec["data"]
+    welch_ghosts = [t for t in psd if t["legendgroup"] == "pinned"]
+    assert sorted(t["yaxis"] for t in welch_ghosts) == ["y", "y2"]
+    lower = _decode(next(t for t in welch_ghosts if t["yaxis"] == "y2")["y"]).astype(float)
+    assert np.isnan(lower).sum() == 2, "road input, suspension travel, tyre deflection"
+
+
 def test_ka_moves_the_modified_bode_curves_only() -> None:
     base = compute_frequency(Scenario(controller="passive"))
     soft = compute_frequency(Scenario(controller="passive", params=SuspensionParams(ka=5e4)))

@@ -30,6 +30,7 @@ from app.dashboard.plot_style import (
     figure,
     line_trace,
     log_x,
+    merged_by_axes,
     stamped,
 )
 from app.plots import PrebuiltFigure, f32
@@ -137,7 +138,7 @@ def _ghost(panels: Sequence[FrequencyPanel]) -> list[dict[str, Any]]:
             trace["line"]["color"] = GHOST_COLOR
             trace["showlegend"] = trace["showlegend"] and k == 0
             out.append(trace)
-    return out
+    return merged_by_axes(out)
 
 
 def bode_figure(

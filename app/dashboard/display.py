@@ -227,8 +227,9 @@ class Display:
         if self._shown.changed("pinned car", pin.key if pin else None) and pin is not None:
             if self._pinned_scene is None:
                 self._pinned_scene = QuarterCarScene(
-                    self._client.scene, "/pinned", PINNED_OFFSET_M, 0.35, "pinned design"
-                )
+                    self._client.scene, "/pinned", PINNED_OFFSET_M, 0.35, "pinned design",
+                    detailed=False,
+                )  # fmt: skip
             run = pin.time
             self._pinned_scene.set_run(run.run, run.speed_m_s, exaggeration, run.road_key)
         self._send_voltage(self._cursor(time))

@@ -112,6 +112,30 @@ def line_trace(
             "xaxis": axes[0], "yaxis": axes[1], **style}  # fmt: skip
 
 
+def merged_by_axes(traces: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Line traces of one look joined into one trace per subplot, NaN between the pieces.
+
+    Each trace costs plotly.js a draw of its own: the grey ghosts of a pin need no more than
+    one per subplot. The first trace of each subplot gives the name, style and legend entry.
+    """
+    groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for trace in traces:
+        groups.setdefault((trace["xaxis"], trace["yaxis"]), []).append(trace)
+    out = []
+    for pieces in groups.values():
+        gap = np.array([np.nan], dtype=np.float32)
+        joined = {**pieces[0], "showlegend": any(t.get("showlegend", True) for t in pieces)}
+        for axis in ("x", "y"):
+            parts = [p for t in pieces for p in (np.asarray(t[axis], dtype=np.float32), gap)]
+            joined[axis] = np.concatenate(parts[:-1])
+        out.append(joined)
+    seen_legend = False
+    for trace in out:
+        trace["showlegend"] = trace["showlegend"] and not seen_legend
+        seen_legend = seen_legend or trace["showlegend"]
+    return out
+
+
 def decibels(h: NDArray[np.complex128]) -> NDArray[np.float64]:
     """20 log10 |h| [dB]."""
     return 20.0 * np.log10(np.maximum(np.abs(h), 1e-300))

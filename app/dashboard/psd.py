@@ -30,6 +30,7 @@ from app.dashboard.plot_style import (
     figure,
     line_trace,
     log_x,
+    merged_by_axes,
     stamped,
 )
 from app.plots import PrebuiltFigure, f32
@@ -132,7 +133,7 @@ def _welch(w: WelchPsds, title: str, ghost: bool) -> list[dict[str, Any]]:
         line = {"color": GHOST_COLOR if ghost else color, "width": 1.2, "dash": "dot"}
         entry = _entry("pinned" if ghost else "welch", title, k == 0)
         data.append(line_trace(f32(fw[positive]), f32(y[positive]), axes=axes, line=line, **entry))
-    return data
+    return merged_by_axes(data) if ghost else data
 
 
 def _fit_ranges(layout: dict[str, Any], data: list[dict[str, Any]]) -> None:

@@ -82,6 +82,11 @@ class QuarterCarScene:
         1 for the car, below 1 for a translucent one.
     title : str
         Label over the body (empty for none).
+    detailed : bool
+        All parts (the car the user moves). False for the pinned reference: its masses, springs
+        and motor housing on a plain road surface (no rim, hub box, rod, lamp, road wall or
+        stripes, no part labels) — each part is a draw call that software WebGL pays for in
+        every frame.
     """
 
     def __init__(
@@ -91,6 +96,7 @@ class QuarterCarScene:
         y_offset_m: float = 0.0,
         opacity: float = 1.0,
         title: str = "",
+        detailed: bool = True,
     ) -> None:
         self._scene = scene
         self._root = root
@@ -99,6 +105,7 @@ class QuarterCarScene:
         self._power_scale_w = 1.0
         self._road_nodes: list[viser.MeshHandle] = []
         self._road_key: object = None
+        self._detailed = detailed
         self._surface: dict[str, Any] = {**_CHEAP_SURFACE}
         if opacity < 1.0:
             self._surface["opacity"] = opacity
@@ -111,10 +118,12 @@ class QuarterCarScene:
         tyre = {**self._surface, "opacity": 0.45 * opacity}
         s.add_cylinder(f"{r}/wheel/tyre", radius=WHEEL_RADIUS, height=0.20, color=(45, 45, 50),
                        wxyz=q_wheel, radial_segments=40, **tyre)  # fmt: skip
-        s.add_cylinder(f"{r}/wheel/rim", radius=0.15, height=0.21, color=(170, 170, 180),
-                       wxyz=q_wheel, **self._surface)  # fmt: skip
-        s.add_box(f"{r}/wheel/hub_mass", color=(230, 120, 30), dimensions=(0.62, 0.16, 0.10),
-                  position=(0.0, 0.0, HUB_TOP - 0.05), **self._surface)  # fmt: skip
+        if detailed:
+            s.add_cylinder(f"{r}/wheel/rim", radius=0.15, height=0.21, color=(170, 170, 180),
+                           wxyz=q_wheel, **self._surface)  # fmt: skip
+            s.add_box(f"{r}/wheel/hub_mass", color=(230, 120, 30),
+                      dimensions=(0.62, 0.16, 0.10), position=(0.0, 0.0, HUB_TOP - 0.05),
+                      **self._surface)  # fmt: skip
         seat = (SPRING_X, 0.0, HUB_TOP)
         self.tyre_spring = self._spring(
             f"{r}/wheel/tyre_spring", helix_points(coils=5, radius=0.045, direction=-1.0),
@@ -135,17 +144,23 @@ class QuarterCarScene:
             f"{r}/emd/housing", radius=0.05, height=0.24, color=current_color(0.0, 1.0),
             position=(0.0, 0.0, EMD_HALF_H + 0.12), **self._surface,
         )  # fmt: skip
-        self.lamp = s.add_icosphere(
-            f"{r}/emd/lamp", radius=0.035, color=(255, 190, 0),
-            position=(0.0, -0.09, EMD_HALF_H + 0.12), scale=0.2, **self._surface,
+        self.lamp = (
+            s.add_icosphere(
+                f"{r}/emd/lamp", radius=0.035, color=(255, 190, 0),
+                position=(0.0, -0.09, EMD_HALF_H + 0.12), scale=0.2, **self._surface,
+            )
+            if detailed
+            else None
         )  # fmt: skip
         self.body = s.add_frame(f"{r}/body", show_axes=False, position=(0.0, 0.0, BODY_Z))
         s.add_box(f"{r}/body/shell", color=(70, 120, 180), dimensions=(1.0, 0.6, 2 * BODY_HALF_H),
                   **self._surface)  # fmt: skip
-        s.add_cylinder(f"{r}/body/rod", radius=0.016, height=0.34, color=(200, 200, 210),
-                       position=(EMD_X, 0.0, -BODY_HALF_H - 0.17), **self._surface)  # fmt: skip
+        if detailed:
+            s.add_cylinder(f"{r}/body/rod", radius=0.016, height=0.34, color=(200, 200, 210),
+                           position=(EMD_X, 0.0, -BODY_HALF_H - 0.17),
+                           **self._surface)  # fmt: skip
         labels = [(f"{r}/body/title", title, (-0.5, 0.0, BODY_HALF_H + 0.12))] if title else []
-        if opacity >= 1.0:  # the translucent reference is not labelled part by part
+        if detailed:
             labels += [
                 (f"{r}/body/label", "sprung mass m_s", (-0.5, -0.32, BODY_HALF_H)),
                 (f"{r}/emd/label", "EMD: mass m_EMD + motor", (0.09, -0.08, 0.0)),
@@ -196,6 +211,9 @@ class QuarterCarScene:
             for node in self._road_nodes:
                 node.remove()
             surface, wall, stripes = road_geometry(run, speed_m_s)
+            parts = [("surface", surface, (120, 120, 125))]
+            if self._detailed:
+                parts += [("wall", wall, (70, 70, 75)), ("stripes", stripes, (250, 250, 250))]
             k = float(exaggeration)
             s = self._scene
             self._road_nodes = [
@@ -208,11 +226,7 @@ class QuarterCarScene:
                     scale=(1.0, 1.0, k),
                     **_CHEAP_SURFACE,
                 )
-                for name, (verts, faces), color in (
-                    ("surface", surface, (120, 120, 125)),
-                    ("wall", wall, (70, 70, 75)),
-                    ("stripes", stripes, (250, 250, 250)),
-                )
+                for name, (verts, faces), color in parts
             ]
             self._road_key = road_key
         self._exaggeration = float(exaggeration)
@@ -242,7 +256,8 @@ class QuarterCarScene:
         self.ks_spring.scale = (1.0, 1.0, max(body - BODY_HALF_H - hub - HUB_TOP, 0.02))
         self.ka_spring.scale = (1.0, 1.0, max(emd - EMD_HALF_H - hub - HUB_TOP, 0.02))
         self.housing.color = current_color(frame.current_a, self._current_scale_a)
-        p = max(frame.power_w, 0.0) / self._power_scale_w
-        self.lamp.scale = 0.2 + 1.6 * math.sqrt(min(p, 1.0))
+        if self.lamp is not None:
+            p = max(frame.power_w, 0.0) / self._power_scale_w
+            self.lamp.scale = 0.2 + 1.6 * math.sqrt(min(p, 1.0))
         if readout:
             self.readout.text = f"i = {frame.current_a:+.2f} A, P = {frame.power_w:.1f} W"
