@@ -270,7 +270,7 @@ def main(argv: list[str] | None = None) -> int:
 
     report: dict[str, Any] = {"animation": "playing" if args.playing else "paused"}
     with tempfile.TemporaryDirectory() as tmp:
-        server = ServerProcess(Path(tmp) / "server.log", timeout_s=240.0, wait_paper=True)
+        server = ServerProcess(Path(tmp) / "server.log", wait_paper=True)
         try:
             with sync_playwright() as pw:
                 browser = launch_chromium(pw)

@@ -42,8 +42,9 @@ class ServerProcess:
         File receiving the server's output.
     port : int, optional
         Default: a free port.
-    timeout_s : float
-        How long to wait for the server to be ready.
+    timeout_s : float, optional
+        How long to wait for the server to be ready; default 60 s, or 240 s with
+        ``wait_paper`` (a cold start compiles the simulation, ~30 s, before the paper's runs).
     wait_paper : bool
         Also wait until the paper's figures (the "Paper" tab) are computed, so that this
         background work does not overlap a measurement.
@@ -53,7 +54,7 @@ class ServerProcess:
         self,
         log_path: Path,
         port: int | None = None,
-        timeout_s: float = 60.0,
+        timeout_s: float | None = None,
         wait_paper: bool = False,
     ) -> None:
         self.port = port or free_port()
@@ -68,6 +69,8 @@ class ServerProcess:
             stderr=subprocess.STDOUT,
             env=env,
         )
+        if timeout_s is None:
+            timeout_s = 240.0 if wait_paper else 60.0
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
             if self.proc.poll() is not None:

@@ -44,9 +44,7 @@ def test_taken_port_is_a_clear_error_not_a_silent_move() -> None:
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory: pytest.TempPathFactory):
-    srv = ServerProcess(
-        tmp_path_factory.mktemp("leak") / "server.log", timeout_s=240.0, wait_paper=True
-    )
+    srv = ServerProcess(tmp_path_factory.mktemp("leak") / "server.log", wait_paper=True)
     yield srv
     srv.stop()
 

@@ -131,14 +131,11 @@ def _thin_log(freq_hz: NDArray[np.float64], index: NDArray[np.intp]) -> NDArray[
 
 
 def _ghost(panels: Sequence[FrequencyPanel]) -> list[dict[str, Any]]:
-    out = []
-    for k, panel in enumerate(panels):
-        for trace in _curves(panel, "pinned", "pinned design (modified model)", {"width": 1.0},
-                             named=False):  # fmt: skip
-            trace["line"]["color"] = GHOST_COLOR
-            trace["showlegend"] = trace["showlegend"] and k == 0
-            out.append(trace)
-    return merged_by_axes(out)
+    style = {"width": 1.0, "color": GHOST_COLOR}
+    title = "pinned design (modified model)"
+    return merged_by_axes(
+        [t for panel in panels for t in _curves(panel, "pinned", title, style, named=False)]
+    )
 
 
 def bode_figure(

@@ -121,18 +121,15 @@ def merged_by_axes(traces: list[dict[str, Any]]) -> list[dict[str, Any]]:
     groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
     for trace in traces:
         groups.setdefault((trace["xaxis"], trace["yaxis"]), []).append(trace)
+    legend = any(t.get("showlegend", True) for t in traces)
+    gap = np.array([np.nan], dtype=np.float32)
     out = []
-    for pieces in groups.values():
-        gap = np.array([np.nan], dtype=np.float32)
-        joined = {**pieces[0], "showlegend": any(t.get("showlegend", True) for t in pieces)}
+    for k, pieces in enumerate(groups.values()):
+        joined = {**pieces[0], "showlegend": legend and k == 0}
         for axis in ("x", "y"):
             parts = [p for t in pieces for p in (np.asarray(t[axis], dtype=np.float32), gap)]
             joined[axis] = np.concatenate(parts[:-1])
         out.append(joined)
-    seen_legend = False
-    for trace in out:
-        trace["showlegend"] = trace["showlegend"] and not seen_legend
-        seen_legend = seen_legend or trace["showlegend"]
     return out
 
 

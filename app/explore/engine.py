@@ -55,7 +55,6 @@ __all__ = [
     "worker_environment",
     "tune_malloc",
     "prepare_worker",
-    "quiet_embedded_worker",
     "run_tuned_batch",
     "study_setup",
     "run_study",
@@ -105,10 +104,25 @@ def tune_malloc() -> bool:
     return bool(mmap_ok and trim_ok)
 
 
-def prepare_worker() -> bool:
-    """Run on every worker at start: tune its allocator, load the compiled loop."""
+class _HeartbeatAtShutdown(logging.Filter):
+    """Drops distributed's "Failed to communicate with scheduler during heartbeat" record."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        return not record.getMessage().startswith("Failed to communicate with scheduler")
+
+
+def prepare_worker(embedded: bool = False) -> bool:
+    """Run on every worker at start: tune its allocator, load the compiled loop; returns
+    whether the allocator was tuned.
+
+    ``embedded``: a worker of this process's own cluster. Its scheduler lives in this process,
+    so a heartbeat that finds the scheduler gone is this process closing the cluster (a
+    heartbeat in flight during the close): distributed's traceback of it is dropped.
+    """
     tuned = tune_malloc()
     warm_up()
+    if embedded:
+        logging.getLogger("distributed.worker").addFilter(_HeartbeatAtShutdown())
     return tuned
 
 
@@ -117,23 +131,6 @@ def run_tuned_batch(setup: RunSetup, specs: Sequence[RunSpec]) -> tuple[RunOutco
     on a worker that joined an external cluster after the start)."""
     tune_malloc()
     return run_batch(setup, specs)
-
-
-class _HeartbeatAtShutdown(logging.Filter):
-    """Drops distributed's "Failed to communicate with scheduler during heartbeat" record."""
-
-    def filter(self, record: logging.LogRecord) -> bool:
-        return not record.getMessage().startswith("Failed to communicate with scheduler")
-
-
-def quiet_embedded_worker() -> bool:
-    """Run on every worker of the embedded cluster: its scheduler lives in this process, so a
-    heartbeat that finds the scheduler gone is this process closing the cluster (a heartbeat
-    in flight during the close); distributed would log that with a traceback. Returns True."""
-    logger = logging.getLogger("distributed.worker")
-    if not any(isinstance(f, _HeartbeatAtShutdown) for f in logger.filters):
-        logger.addFilter(_HeartbeatAtShutdown())
-    return True
 
 
 def worker_environment() -> dict[str, str]:
@@ -248,9 +245,7 @@ class Engine:
             where = f"the scheduler at {self.scheduler}" if self.scheduler else "a local cluster"
             raise EngineError(f"cannot use {where}: {exc}") from None
         try:
-            self._client.run(prepare_worker)
-            if self._cluster is not None:
-                self._client.run(quiet_embedded_worker)
+            self._client.run(prepare_worker, self._cluster is not None)
         except Exception as exc:  # whatever the workers raised: one line, then stop
             self.close()
             first = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
