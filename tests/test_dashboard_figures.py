@@ -5,6 +5,7 @@ the spring meshes against geometry."""
 from __future__ import annotations
 
 import base64
+import itertools
 import re
 
 import numpy as np
@@ -12,7 +13,14 @@ import pytest
 
 from app.dashboard.about import about_markdown
 from app.dashboard.bode import COHERENCE_MIN, bode_figure
-from app.dashboard.geometry import helix_points, helix_tube
+from app.dashboard.geometry import (
+    LEAD_M,
+    ROAD_HALF_WIDTH,
+    helix_points,
+    helix_tube,
+    road_geometry,
+    zigzag_ribbon,
+)
 from app.dashboard.pipeline import compute_frequency, compute_time
 from app.dashboard.psd import psd_figure
 from app.dashboard.readout import metrics_markdown
@@ -186,6 +194,48 @@ def test_spring_tube_is_round_at_rest_and_closed_around_its_centre_line(directio
     axis = np.repeat(centre * [1.0, 1.0, rest], sides, axis=0)
     np.testing.assert_allclose(np.linalg.norm(shown - axis, axis=1), wire, rtol=1e-4)
     assert np.sign(centre[-1, 2]) == direction and abs(centre[-1, 2]) == 1.0
+
+
+@pytest.mark.parametrize("chunk_m", [10.0, 3.7])
+def test_road_stretches_join_without_gap_and_follow_the_profile(passive, chunk_m) -> None:
+    """The stretches of road mesh cover the profile and its flat lead-in/out end to end,
+    each at most ~``chunk_m`` long, with the surface at z_g of every sample."""
+    time = passive[1]
+    run, speed = time.run, time.speed_m_s
+    chunks = road_geometry(run, speed, chunk_m=chunk_m)
+    x = speed * run.series.time_s
+    assert chunks[0].x_range_m[0] == pytest.approx(-LEAD_M)
+    assert chunks[-1].x_range_m[1] == pytest.approx(x[-1] + LEAD_M)
+    for a, b in itertools.pairwise(chunks):
+        assert a.x_range_m[1] == b.x_range_m[0]  # shared sample: no gap, no overlap
+    spacing = max(float(np.max(np.diff(x))), LEAD_M / 15)  # the lead-in has 1 m steps
+    assert max(c.x_range_m[1] - c.x_range_m[0] for c in chunks) <= chunk_m + spacing + 1e-9
+    verts = np.concatenate([c.surface[0] for c in chunks]).astype(float)
+    np.testing.assert_allclose(np.abs(verts[:, 1]), ROAD_HALF_WIDTH, rtol=1e-6)
+    inside = (verts[:, 0] >= 0.0) & (verts[:, 0] <= x[-1])
+    np.testing.assert_allclose(
+        verts[inside, 2], np.interp(verts[inside, 0], x, run.series.zg_m), atol=1e-6
+    )
+    starts = np.concatenate([c.stripes[0][::4, 0] for c in chunks if c.stripes is not None])
+    np.testing.assert_allclose(np.diff(np.sort(starts[starts > starts.min()])), 2.0, atol=1e-4)
+    for c in chunks:
+        for mesh in (c.surface, c.wall):
+            assert mesh[1].min() >= 0 and mesh[1].max() == mesh[0].shape[0] - 1
+
+
+@pytest.mark.parametrize("direction", [1.0, -1.0])
+def test_zigzag_spring_spans_its_length_within_its_radius(direction) -> None:
+    radius, width, coils = 0.045, 0.012, 5
+    verts, faces = zigzag_ribbon(coils=coils, radius=radius, width=width, direction=direction)
+    assert faces.max() == verts.shape[0] - 1 and faces.shape[0] == verts.shape[0] - 2
+    lower, upper = verts[0::2].astype(float), verts[1::2].astype(float)
+    np.testing.assert_allclose(upper[:, 0] - lower[:, 0], width, rtol=1e-5)  # constant width
+    centre = (lower + upper) / 2
+    assert np.max(np.abs(centre[:, 0])) == pytest.approx(radius, rel=1e-5)
+    assert centre[0, 2] == 0.0 and centre[-1, 2] == pytest.approx(direction)
+    assert np.all(np.diff(centre[:, 2]) * direction > 0)  # climbs steadily along the spring
+    turns = np.sum(np.diff(np.sign(np.diff(centre[1:-1, 0]))) != 0)
+    assert turns == 2 * coils - 1  # 2·coils strokes between the two ends on the axis
 
 
 def test_welch_road_input_follows_the_analytic_road_psd(hybrid) -> None:

@@ -22,14 +22,18 @@ __all__ = [
     "frame_at",
     "helix_points",
     "helix_tube",
+    "zigzag_ribbon",
     "current_color",
     "road_geometry",
+    "RoadChunk",
     "ROAD_HALF_WIDTH",
+    "ROAD_CHUNK_M",
     "LEAD_M",
 ]
 
 ROAD_HALF_WIDTH = 0.45
 LEAD_M = 15.0  # flat road before and after the profile [m]
+ROAD_CHUNK_M = 10.0  # length of one stretch of road mesh [m]; ~7 m of road are on screen
 
 
 @dataclass(frozen=True)
@@ -121,6 +125,29 @@ def helix_tube(
     return verts, faces.astype(np.uint32)
 
 
+def zigzag_ribbon(
+    coils: int = 5, radius: float = 0.05, width: float = 0.012, direction: float = 1.0
+) -> Mesh:
+    """A flat zigzag spring of unit length along z (0 → ``direction``), in the x–z plane.
+
+    The light spring of the pinned car: a band ``width`` [m] wide along a zigzag of
+    ``2 * coils`` strokes between x = ±``radius`` [m], with straight ends like
+    :func:`helix_points`. About 50 triangles against ~1000 of a :func:`helix_tube`: software
+    WebGL pays for every triangle in every frame. Offsets are horizontal, so the band keeps
+    its width whatever the z scale (the spring's length) it is drawn with.
+    """
+    n = 2 * coils
+    z = np.concatenate([[0.0], 0.06 + 0.88 * np.arange(n + 1) / n, [1.0]])
+    k = np.arange(n + 1)
+    zig = np.where(k % 2 == 1, radius, -radius)
+    zig[0] = zig[-1] = 0.0  # the first and last strokes start and end on the axis
+    x = np.concatenate([[0.0], zig, [0.0]])
+    z *= direction
+    lower = np.stack([x - width / 2, np.zeros_like(x), z], axis=1).astype(np.float32)
+    upper = np.stack([x + width / 2, np.zeros_like(x), z], axis=1).astype(np.float32)
+    return _strip(lower, upper)
+
+
 def current_color(current_a: float, scale_a: float) -> tuple[int, int, int]:
     """Colour of the EMD housing: grey-blue at no current → yellow → red at ``scale_a``."""
     x = min(abs(current_a) / max(scale_a, 1e-9), 1.0)
@@ -149,11 +176,36 @@ def _strip(lower: NDArray[np.float32], upper: NDArray[np.float32]) -> Mesh:
     return verts, faces
 
 
-def road_geometry(run: ControllerRun, speed_m_s: float) -> tuple[Mesh, Mesh, Mesh]:
-    """Road surface, its near side wall (the profile's silhouette) and lane stripes every 2 m.
+@dataclass(frozen=True)
+class RoadChunk:
+    """One stretch of the road's meshes (vertices in road coordinates, x along the road [m]).
 
-    Plain triangle meshes only: fat line segments along a 200 m profile cost ~50 ms per frame
-    in software WebGL, these cost next to nothing.
+    Attributes
+    ----------
+    x_range_m : tuple of float
+        First and last x of the stretch [m].
+    surface, wall : Mesh
+        The road surface and its near side wall (the profile's silhouette).
+    stripes : Mesh or None
+        Lane stripes starting in this stretch (None if there are none).
+    """
+
+    x_range_m: tuple[float, float]
+    surface: Mesh
+    wall: Mesh
+    stripes: Mesh | None
+
+
+def road_geometry(
+    run: ControllerRun, speed_m_s: float, chunk_m: float = ROAD_CHUNK_M
+) -> list[RoadChunk]:
+    """The road of ``run`` at ``speed_m_s`` [m/s] as stretches of about ``chunk_m`` [m].
+
+    Surface, near side wall and lane stripes every 2 m: plain triangle meshes (fat line
+    segments along a 200 m profile cost ~50 ms per frame in software WebGL). Stretches, not
+    one mesh: the renderer skips the stretches outside the view, so a frame processes the
+    vertices of the few metres on screen instead of the whole profile's. Consecutive
+    stretches share their end sample, so the surface has no gap.
     """
     x = speed_m_s * run.series.time_s
     z = run.series.zg_m
@@ -162,15 +214,38 @@ def road_geometry(run: ControllerRun, speed_m_s: float) -> tuple[Mesh, Mesh, Mes
     lead_out = np.linspace(x_end, x_end + LEAD_M, 16)[1:]
     xs = np.concatenate([lead_in, x, lead_out])
     zs = np.concatenate([np.full(lead_in.size, z[0]), z, np.full(lead_out.size, z[-1])])
-    n = xs.size
+    bottom = float(zs.min()) - 0.004
+    stripe_x = np.arange(math.ceil(xs[0] / 2.0) * 2.0, xs[-1] - 0.2, 2.0)
+    starts = np.searchsorted(xs, np.arange(xs[0], xs[-1], chunk_m))
+    chunks = []
+    for k, i0 in enumerate(starts):
+        last = k + 1 == starts.size
+        i1 = xs.size if last else int(starts[k + 1]) + 1  # shares the next stretch's first sample
+        cx, cz = xs[i0:i1], zs[i0:i1]
+        if cx.size < 2:
+            continue
+        lo, hi = float(cx[0]), float(cx[-1])
+        x0 = stripe_x[(stripe_x >= lo) & ((stripe_x < hi) | last)]
+        chunks.append(
+            RoadChunk(
+                x_range_m=(lo, hi),
+                surface=_strip(_line(cx, -ROAD_HALF_WIDTH, cz), _line(cx, ROAD_HALF_WIDTH, cz)),
+                wall=_strip(
+                    _line(cx, -ROAD_HALF_WIDTH, np.full(cx.size, bottom)),
+                    _line(cx, -ROAD_HALF_WIDTH, cz),
+                ),
+                stripes=_stripes(x0, xs, zs) if x0.size else None,
+            )
+        )
+    return chunks
 
-    def line(y: float, height: NDArray[np.float64]) -> NDArray[np.float32]:
-        return np.stack([xs, np.full(n, y), height], axis=1).astype(np.float32)
 
-    surface = _strip(line(-ROAD_HALF_WIDTH, zs), line(ROAD_HALF_WIDTH, zs))
-    bottom = np.full(n, float(zs.min()) - 0.004)
-    wall = _strip(line(-ROAD_HALF_WIDTH, bottom), line(-ROAD_HALF_WIDTH, zs))
-    x0 = np.arange(math.ceil(xs[0] / 2.0) * 2.0, xs[-1] - 0.2, 2.0)
+def _line(xs: NDArray[np.float64], y: float, height: NDArray[np.float64]) -> NDArray[np.float32]:
+    return np.stack([xs, np.full(xs.size, y), height], axis=1).astype(np.float32)
+
+
+def _stripes(x0: NDArray[np.float64], xs: NDArray[np.float64], zs: NDArray[np.float64]) -> Mesh:
+    """Lane stripes 0.12 m long starting at ``x0`` [m], just above the surface."""
     quads = []
     for dx in (0.0, 0.12):
         zq = np.interp(x0 + dx, xs, zs) + 0.0008
@@ -179,7 +254,5 @@ def road_geometry(run: ControllerRun, speed_m_s: float) -> tuple[Mesh, Mesh, Mes
     # per stripe: 4 corners (x0,-y) (x0,+y) (x1,-y) (x1,+y)
     corners = np.stack([quads[0], quads[1], quads[2], quads[3]], axis=1).reshape(-1, 3)
     j = np.arange(x0.size, dtype=np.uint32)[:, None] * 4
-    stripe_faces = np.concatenate([j + np.array([0, 2, 1]), j + np.array([1, 2, 3])])
-    stripe_faces = stripe_faces.astype(np.uint32)
-    stripes = (corners.astype(np.float32), stripe_faces)
-    return surface, wall, stripes
+    faces = np.concatenate([j + np.array([0, 2, 1]), j + np.array([1, 2, 3])])
+    return corners.astype(np.float32), faces.astype(np.uint32)

@@ -18,7 +18,6 @@ from typing import Any, Literal, TypedDict
 
 import numpy as np
 import viser
-from numpy.typing import NDArray
 
 from app.dashboard.geometry import (
     Frame,
@@ -26,6 +25,7 @@ from app.dashboard.geometry import (
     helix_points,
     helix_tube,
     road_geometry,
+    zigzag_ribbon,
 )
 from app.dashboard.pipeline import ControllerRun
 
@@ -83,10 +83,10 @@ class QuarterCarScene:
     title : str
         Label over the body (empty for none).
     detailed : bool
-        All parts (the car the user moves). False for the pinned reference: its masses, springs
-        and motor housing on a plain road surface (no rim, hub box, rod, lamp, road wall or
-        stripes, no part labels) — each part is a draw call that software WebGL pays for in
-        every frame.
+        All parts (the car the user moves). False for the pinned reference: its masses, flat
+        zigzag springs and motor housing on a plain road surface (no rim, hub box, rod, lamp,
+        road wall or stripes, no part labels or current readout) — software WebGL pays in every
+        frame for each part, each triangle (a coiled spring tube has ~1000) and each label.
     """
 
     def __init__(
@@ -117,7 +117,7 @@ class QuarterCarScene:
         q_wheel = (math.cos(math.pi / 4), math.sin(math.pi / 4), 0.0, 0.0)  # axis along y
         tyre = {**self._surface, "opacity": 0.45 * opacity}
         s.add_cylinder(f"{r}/wheel/tyre", radius=WHEEL_RADIUS, height=0.20, color=(45, 45, 50),
-                       wxyz=q_wheel, radial_segments=40, **tyre)  # fmt: skip
+                       wxyz=q_wheel, radial_segments=40 if detailed else 20, **tyre)  # fmt: skip
         if detailed:
             s.add_cylinder(f"{r}/wheel/rim", radius=0.15, height=0.21, color=(170, 170, 180),
                            wxyz=q_wheel, **self._surface)  # fmt: skip
@@ -126,15 +126,15 @@ class QuarterCarScene:
                       **self._surface)  # fmt: skip
         seat = (SPRING_X, 0.0, HUB_TOP)
         self.tyre_spring = self._spring(
-            f"{r}/wheel/tyre_spring", helix_points(coils=5, radius=0.045, direction=-1.0),
-            color=(200, 90, 20), position=(0.0, -0.16, 0.0), rest_length=HUB_Z,
+            f"{r}/wheel/tyre_spring", 5, 0.045, -1.0, color=(200, 90, 20),
+            position=(0.0, -0.16, 0.0), rest_length=HUB_Z,
         )  # fmt: skip
         self.ks_spring = self._spring(
-            f"{r}/wheel/ks_spring", helix_points(coils=7, radius=0.07), color=(40, 150, 60),
+            f"{r}/wheel/ks_spring", 7, 0.07, 1.0, color=(40, 150, 60),
             position=seat, rest_length=BODY_Z - BODY_HALF_H - HUB_Z - HUB_TOP,
         )  # fmt: skip
         self.ka_spring = self._spring(
-            f"{r}/wheel/ka_spring", helix_points(coils=5, radius=0.045), color=(130, 60, 170),
+            f"{r}/wheel/ka_spring", 5, 0.045, 1.0, color=(130, 60, 170),
             position=(EMD_X, 0.0, HUB_TOP), rest_length=EMD_Z - EMD_HALF_H - HUB_Z - HUB_TOP,
         )  # fmt: skip
         self.emd = s.add_frame(f"{r}/emd", show_axes=False, position=(EMD_X, 0.0, EMD_Z))
@@ -171,8 +171,12 @@ class QuarterCarScene:
             ]
         for name, text, pos in labels:
             s.add_label(name, text, position=pos, font_screen_scale=0.8)
-        self.readout = s.add_label(
-            f"{r}/emd/readout", "i = 0 A", position=(0.09, -0.08, 0.3), font_screen_scale=0.8
+        self.readout = (
+            s.add_label(
+                f"{r}/emd/readout", "i = 0 A", position=(0.09, -0.08, 0.3), font_screen_scale=0.8
+            )
+            if detailed
+            else None
         )
 
     def remove(self) -> None:
@@ -185,14 +189,24 @@ class QuarterCarScene:
     def _spring(
         self,
         name: str,
-        centre: NDArray[np.float64],
+        coils: int,
+        radius: float,
+        direction: float,
         color: tuple[int, int, int],
         position: tuple[float, float, float],
         rest_length: float,
     ) -> viser.MeshHandle:
-        verts, faces = helix_tube(centre, wire_radius=0.006, rest_length=rest_length)
+        """A spring of unit length, drawn with a z scale equal to its length: a coiled tube,
+        or a flat zigzag on the light car."""
+        if self._detailed:
+            centre = helix_points(coils=coils, radius=radius, direction=direction)
+            verts, faces = helix_tube(centre, wire_radius=0.006, rest_length=rest_length)
+            side: Literal["front", "double"] = "front"
+        else:
+            verts, faces = zigzag_ribbon(coils=coils, radius=radius, direction=direction)
+            side = "double"
         return self._scene.add_mesh_simple(
-            name, verts, faces, color=color, position=position,
+            name, verts, faces, color=color, position=position, side=side,
             scale=(1.0, 1.0, rest_length), **self._surface,
         )  # fmt: skip
 
@@ -210,24 +224,21 @@ class QuarterCarScene:
         if road_key != self._road_key:
             for node in self._road_nodes:
                 node.remove()
-            surface, wall, stripes = road_geometry(run, speed_m_s)
-            parts = [("surface", surface, (120, 120, 125))]
-            if self._detailed:
-                parts += [("wall", wall, (70, 70, 75)), ("stripes", stripes, (250, 250, 250))]
             k = float(exaggeration)
             s = self._scene
-            self._road_nodes = [
-                s.add_mesh_simple(
-                    f"{self._root}/road/{name}",
-                    verts,
-                    faces,
-                    color=color,
-                    side="double",
-                    scale=(1.0, 1.0, k),
-                    **_CHEAP_SURFACE,
-                )
-                for name, (verts, faces), color in parts
-            ]
+            self._road_nodes = []
+            for n, chunk in enumerate(road_geometry(run, speed_m_s)):
+                parts = [("surface", chunk.surface, (120, 120, 125))]
+                if self._detailed:
+                    parts.append(("wall", chunk.wall, (70, 70, 75)))
+                    if chunk.stripes is not None:
+                        parts.append(("stripes", chunk.stripes, (250, 250, 250)))
+                for name, (verts, faces), color in parts:
+                    node = s.add_mesh_simple(
+                        f"{self._root}/road/{n}/{name}", verts, faces, color=color,
+                        side="double", scale=(1.0, 1.0, k), **_CHEAP_SURFACE,
+                    )  # fmt: skip
+                    self._road_nodes.append(node)
             self._road_key = road_key
         self._exaggeration = float(exaggeration)
         self._set_road_scale()
@@ -259,5 +270,5 @@ class QuarterCarScene:
         if self.lamp is not None:
             p = max(frame.power_w, 0.0) / self._power_scale_w
             self.lamp.scale = 0.2 + 1.6 * math.sqrt(min(p, 1.0))
-        if readout:
+        if readout and self.readout is not None:
             self.readout.text = f"i = {frame.current_a:+.2f} A, P = {frame.power_w:.1f} W"
