@@ -227,7 +227,9 @@ def test_road_stretches_join_without_gap_and_follow_the_profile(passive, chunk_m
 def test_zigzag_spring_spans_its_length_within_its_radius(direction) -> None:
     radius, width, coils = 0.045, 0.012, 5
     verts, faces = zigzag_ribbon(coils=coils, radius=radius, width=width, direction=direction)
-    assert faces.max() == verts.shape[0] - 1 and faces.shape[0] == verts.shape[0] - 2
+    assert faces.max() == verts.shape[0] - 1 and faces.shape[0] == 2 * (verts.shape[0] - 2)
+    front, back = np.split(faces, 2)
+    np.testing.assert_array_equal(back, front[:, ::-1])  # seen from both sides, one pass
     lower, upper = verts[0::2].astype(float), verts[1::2].astype(float)
     np.testing.assert_allclose(upper[:, 0] - lower[:, 0], width, rtol=1e-5)  # constant width
     centre = (lower + upper) / 2

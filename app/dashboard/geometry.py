@@ -132,8 +132,9 @@ def zigzag_ribbon(
 
     The light spring of the pinned car: a band ``width`` [m] wide along a zigzag of
     ``2 * coils`` strokes between x = ±``radius`` [m], with straight ends like
-    :func:`helix_points`. About 50 triangles against ~1000 of a :func:`helix_tube`: software
-    WebGL pays for every triangle in every frame. Offsets are horizontal, so the band keeps
+    :func:`helix_points`, its triangles given in both windings so it shows from either side.
+    About 50 triangles against ~1000 of a :func:`helix_tube`: software WebGL pays for every
+    triangle in every frame. Offsets are horizontal, so the band keeps
     its width whatever the z scale (the spring's length) it is drawn with.
     """
     n = 2 * coils
@@ -145,7 +146,9 @@ def zigzag_ribbon(
     z *= direction
     lower = np.stack([x - width / 2, np.zeros_like(x), z], axis=1).astype(np.float32)
     upper = np.stack([x + width / 2, np.zeros_like(x), z], axis=1).astype(np.float32)
-    return _strip(lower, upper)
+    verts, faces = _strip(lower, upper)
+    # Both faces in the mesh: a translucent material drawn double-sided costs two passes.
+    return verts, np.concatenate([faces, faces[:, ::-1]])
 
 
 def current_color(current_a: float, scale_a: float) -> tuple[int, int, int]:

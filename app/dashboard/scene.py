@@ -201,12 +201,10 @@ class QuarterCarScene:
         if self._detailed:
             centre = helix_points(coils=coils, radius=radius, direction=direction)
             verts, faces = helix_tube(centre, wire_radius=0.006, rest_length=rest_length)
-            side: Literal["front", "double"] = "front"
         else:
             verts, faces = zigzag_ribbon(coils=coils, radius=radius, direction=direction)
-            side = "double"
         return self._scene.add_mesh_simple(
-            name, verts, faces, color=color, position=position, side=side,
+            name, verts, faces, color=color, position=position,
             scale=(1.0, 1.0, rest_length), **self._surface,
         )  # fmt: skip
 
