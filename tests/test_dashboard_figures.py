@@ -5,7 +5,6 @@ the spring meshes against geometry."""
 from __future__ import annotations
 
 import base64
-import itertools
 import re
 
 import numpy as np
@@ -15,6 +14,7 @@ from app.dashboard.about import about_markdown
 from app.dashboard.bode import COHERENCE_MIN, bode_figure
 from app.dashboard.geometry import (
     LEAD_M,
+    PINNED_ROAD_HALF_WIDTH,
     ROAD_HALF_WIDTH,
     helix_points,
     helix_tube,
@@ -196,31 +196,27 @@ def test_spring_tube_is_round_at_rest_and_closed_around_its_centre_line(directio
     assert np.sign(centre[-1, 2]) == direction and abs(centre[-1, 2]) == 1.0
 
 
-@pytest.mark.parametrize("chunk_m", [10.0, 3.7])
-def test_road_stretches_join_without_gap_and_follow_the_profile(passive, chunk_m) -> None:
-    """The stretches of road mesh cover the profile and its flat lead-in/out end to end,
-    each at most ~``chunk_m`` long, with the surface at z_g of every sample."""
+@pytest.mark.parametrize("half_width", [ROAD_HALF_WIDTH, PINNED_ROAD_HALF_WIDTH])
+def test_road_surface_follows_the_profile_over_its_width(passive, half_width) -> None:
+    """The road surface spans the lead-in, the profile and the lead-out, ``2 * half_width``
+    wide, at z_g of every sample; its stripes lie on it every 2 m."""
     time = passive[1]
     run, speed = time.run, time.speed_m_s
-    chunks = road_geometry(run, speed, chunk_m=chunk_m)
+    surface, wall, stripes = road_geometry(run, speed, half_width)
     x = speed * run.series.time_s
-    assert chunks[0].x_range_m[0] == pytest.approx(-LEAD_M)
-    assert chunks[-1].x_range_m[1] == pytest.approx(x[-1] + LEAD_M)
-    for a, b in itertools.pairwise(chunks):
-        assert a.x_range_m[1] == b.x_range_m[0]  # shared sample: no gap, no overlap
-    spacing = max(float(np.max(np.diff(x))), LEAD_M / 15)  # the lead-in has 1 m steps
-    assert max(c.x_range_m[1] - c.x_range_m[0] for c in chunks) <= chunk_m + spacing + 1e-9
-    verts = np.concatenate([c.surface[0] for c in chunks]).astype(float)
-    np.testing.assert_allclose(np.abs(verts[:, 1]), ROAD_HALF_WIDTH, rtol=1e-6)
+    verts = surface[0].astype(float)
+    assert verts[:, 0].min() == pytest.approx(-LEAD_M)
+    assert verts[:, 0].max() == pytest.approx(x[-1] + LEAD_M)
+    np.testing.assert_allclose(np.abs(verts[:, 1]), half_width, rtol=1e-6)
     inside = (verts[:, 0] >= 0.0) & (verts[:, 0] <= x[-1])
     np.testing.assert_allclose(
         verts[inside, 2], np.interp(verts[inside, 0], x, run.series.zg_m), atol=1e-6
     )
-    starts = np.concatenate([c.stripes[0][::4, 0] for c in chunks if c.stripes is not None])
-    np.testing.assert_allclose(np.diff(np.sort(starts[starts > starts.min()])), 2.0, atol=1e-4)
-    for c in chunks:
-        for mesh in (c.surface, c.wall):
-            assert mesh[1].min() >= 0 and mesh[1].max() == mesh[0].shape[0] - 1
+    corners = stripes[0].astype(float)
+    assert np.all(np.abs(corners[:, 1]) < half_width)
+    np.testing.assert_allclose(np.diff(corners[::4, 0]), 2.0, atol=1e-4)
+    for verts_, faces in (surface, wall, stripes):
+        assert faces.min() == 0 and faces.max() == verts_.shape[0] - 1
 
 
 @pytest.mark.parametrize("direction", [1.0, -1.0])

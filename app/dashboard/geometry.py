@@ -25,15 +25,14 @@ __all__ = [
     "zigzag_ribbon",
     "current_color",
     "road_geometry",
-    "RoadChunk",
     "ROAD_HALF_WIDTH",
-    "ROAD_CHUNK_M",
+    "PINNED_ROAD_HALF_WIDTH",
     "LEAD_M",
 ]
 
 ROAD_HALF_WIDTH = 0.45
 LEAD_M = 15.0  # flat road before and after the profile [m]
-ROAD_CHUNK_M = 10.0  # length of one stretch of road mesh [m]; ~7 m of road are on screen
+PINNED_ROAD_HALF_WIDTH = 0.15  # the pinned car's lane, just wider than its tyre [m]
 
 
 @dataclass(frozen=True)
@@ -179,36 +178,14 @@ def _strip(lower: NDArray[np.float32], upper: NDArray[np.float32]) -> Mesh:
     return verts, faces
 
 
-@dataclass(frozen=True)
-class RoadChunk:
-    """One stretch of the road's meshes (vertices in road coordinates, x along the road [m]).
-
-    Attributes
-    ----------
-    x_range_m : tuple of float
-        First and last x of the stretch [m].
-    surface, wall : Mesh
-        The road surface and its near side wall (the profile's silhouette).
-    stripes : Mesh or None
-        Lane stripes starting in this stretch (None if there are none).
-    """
-
-    x_range_m: tuple[float, float]
-    surface: Mesh
-    wall: Mesh
-    stripes: Mesh | None
-
-
 def road_geometry(
-    run: ControllerRun, speed_m_s: float, chunk_m: float = ROAD_CHUNK_M
-) -> list[RoadChunk]:
-    """The road of ``run`` at ``speed_m_s`` [m/s] as stretches of about ``chunk_m`` [m].
+    run: ControllerRun, speed_m_s: float, half_width_m: float = ROAD_HALF_WIDTH
+) -> tuple[Mesh, Mesh, Mesh]:
+    """Road surface ``2 * half_width_m`` [m] wide, its near side wall (the profile's
+    silhouette) and lane stripes every 2 m.
 
-    Surface, near side wall and lane stripes every 2 m: plain triangle meshes (fat line
-    segments along a 200 m profile cost ~50 ms per frame in software WebGL). Stretches, not
-    one mesh: the renderer skips the stretches outside the view, so a frame processes the
-    vertices of the few metres on screen instead of the whole profile's. Consecutive
-    stretches share their end sample, so the surface has no gap.
+    Plain triangle meshes only: fat line segments along a 200 m profile cost ~50 ms per frame
+    in software WebGL, these cost next to nothing.
     """
     x = speed_m_s * run.series.time_s
     z = run.series.zg_m
@@ -217,45 +194,24 @@ def road_geometry(
     lead_out = np.linspace(x_end, x_end + LEAD_M, 16)[1:]
     xs = np.concatenate([lead_in, x, lead_out])
     zs = np.concatenate([np.full(lead_in.size, z[0]), z, np.full(lead_out.size, z[-1])])
-    bottom = float(zs.min()) - 0.004
-    stripe_x = np.arange(math.ceil(xs[0] / 2.0) * 2.0, xs[-1] - 0.2, 2.0)
-    starts = np.searchsorted(xs, np.arange(xs[0], xs[-1], chunk_m))
-    chunks = []
-    for k, i0 in enumerate(starts):
-        last = k + 1 == starts.size
-        i1 = xs.size if last else int(starts[k + 1]) + 1  # shares the next stretch's first sample
-        cx, cz = xs[i0:i1], zs[i0:i1]
-        if cx.size < 2:
-            continue
-        lo, hi = float(cx[0]), float(cx[-1])
-        x0 = stripe_x[(stripe_x >= lo) & ((stripe_x < hi) | last)]
-        chunks.append(
-            RoadChunk(
-                x_range_m=(lo, hi),
-                surface=_strip(_line(cx, -ROAD_HALF_WIDTH, cz), _line(cx, ROAD_HALF_WIDTH, cz)),
-                wall=_strip(
-                    _line(cx, -ROAD_HALF_WIDTH, np.full(cx.size, bottom)),
-                    _line(cx, -ROAD_HALF_WIDTH, cz),
-                ),
-                stripes=_stripes(x0, xs, zs) if x0.size else None,
-            )
-        )
-    return chunks
+    n = xs.size
 
+    def line(y: float, height: NDArray[np.float64]) -> NDArray[np.float32]:
+        return np.stack([xs, np.full(n, y), height], axis=1).astype(np.float32)
 
-def _line(xs: NDArray[np.float64], y: float, height: NDArray[np.float64]) -> NDArray[np.float32]:
-    return np.stack([xs, np.full(xs.size, y), height], axis=1).astype(np.float32)
-
-
-def _stripes(x0: NDArray[np.float64], xs: NDArray[np.float64], zs: NDArray[np.float64]) -> Mesh:
-    """Lane stripes 0.12 m long starting at ``x0`` [m], just above the surface."""
+    surface = _strip(line(-half_width_m, zs), line(half_width_m, zs))
+    bottom = np.full(n, float(zs.min()) - 0.004)
+    wall = _strip(line(-half_width_m, bottom), line(-half_width_m, zs))
+    x0 = np.arange(math.ceil(xs[0] / 2.0) * 2.0, xs[-1] - 0.2, 2.0)
     quads = []
     for dx in (0.0, 0.12):
         zq = np.interp(x0 + dx, xs, zs) + 0.0008
-        for y in (-0.95 * ROAD_HALF_WIDTH, 0.95 * ROAD_HALF_WIDTH):
+        for y in (-0.95 * half_width_m, 0.95 * half_width_m):
             quads.append(np.stack([x0 + dx, np.full(x0.size, y), zq], axis=1))
     # per stripe: 4 corners (x0,-y) (x0,+y) (x1,-y) (x1,+y)
     corners = np.stack([quads[0], quads[1], quads[2], quads[3]], axis=1).reshape(-1, 3)
     j = np.arange(x0.size, dtype=np.uint32)[:, None] * 4
-    faces = np.concatenate([j + np.array([0, 2, 1]), j + np.array([1, 2, 3])])
-    return corners.astype(np.float32), faces.astype(np.uint32)
+    stripe_faces = np.concatenate([j + np.array([0, 2, 1]), j + np.array([1, 2, 3])])
+    stripe_faces = stripe_faces.astype(np.uint32)
+    stripes = (corners.astype(np.float32), stripe_faces)
+    return surface, wall, stripes

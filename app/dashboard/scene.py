@@ -20,6 +20,8 @@ import numpy as np
 import viser
 
 from app.dashboard.geometry import (
+    PINNED_ROAD_HALF_WIDTH,
+    ROAD_HALF_WIDTH,
     Frame,
     current_color,
     helix_points,
@@ -84,9 +86,11 @@ class QuarterCarScene:
         Label over the body (empty for none).
     detailed : bool
         All parts (the car the user moves). False for the pinned reference: its masses, flat
-        zigzag springs and motor housing on a plain road surface (no rim, hub box, rod, lamp,
-        road wall or stripes, no part labels or current readout) — software WebGL pays in every
-        frame for each part, each triangle (a coiled spring tube has ~1000) and each label.
+        zigzag springs and motor housing on a lane of road just wider than its tyre (no rim, hub
+        box, rod, lamp, road wall or stripes, no part labels or current readout). Software
+        WebGL pays in every frame for each pixel drawn (a full-width road strip across the view
+        is the dearest part), each part, each triangle (a coiled spring tube has ~1000) and
+        each label.
     """
 
     def __init__(
@@ -222,21 +226,25 @@ class QuarterCarScene:
         if road_key != self._road_key:
             for node in self._road_nodes:
                 node.remove()
+            half_width = ROAD_HALF_WIDTH if self._detailed else PINNED_ROAD_HALF_WIDTH
+            surface, wall, stripes = road_geometry(run, speed_m_s, half_width)
+            parts = [("surface", surface, (120, 120, 125))]
+            if self._detailed:
+                parts += [("wall", wall, (70, 70, 75)), ("stripes", stripes, (250, 250, 250))]
             k = float(exaggeration)
             s = self._scene
-            self._road_nodes = []
-            for n, chunk in enumerate(road_geometry(run, speed_m_s)):
-                parts = [("surface", chunk.surface, (120, 120, 125))]
-                if self._detailed:
-                    parts.append(("wall", chunk.wall, (70, 70, 75)))
-                    if chunk.stripes is not None:
-                        parts.append(("stripes", chunk.stripes, (250, 250, 250)))
-                for name, (verts, faces), color in parts:
-                    node = s.add_mesh_simple(
-                        f"{self._root}/road/{n}/{name}", verts, faces, color=color,
-                        side="double", scale=(1.0, 1.0, k), **_CHEAP_SURFACE,
-                    )  # fmt: skip
-                    self._road_nodes.append(node)
+            self._road_nodes = [
+                s.add_mesh_simple(
+                    f"{self._root}/road/{name}",
+                    verts,
+                    faces,
+                    color=color,
+                    side="double",
+                    scale=(1.0, 1.0, k),
+                    **_CHEAP_SURFACE,
+                )
+                for name, (verts, faces), color in parts
+            ]
             self._road_key = road_key
         self._exaggeration = float(exaggeration)
         self._set_road_scale()

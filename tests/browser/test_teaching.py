@@ -108,11 +108,15 @@ def _canvas(tab: DashboardPage) -> bytes:
 
 
 def _changed_share(a: bytes, b: bytes) -> float:
-    """Share of the 3D canvas's pixels that differ between two screenshots."""
+    """Share of the background of screenshot ``a`` (its most common colour) that differs in
+    ``b``: a second car appears where the first picture showed background, while redrawing the
+    first car (another instant, another design) changes pixels on and around that car only."""
     from PIL import Image
 
     x, y = (np.asarray(Image.open(io.BytesIO(p)).convert("RGB"), dtype=int) for p in (a, b))
-    return float((np.abs(x - y).sum(axis=2) > 30).mean())
+    colors, counts = np.unique(x.reshape(-1, 3), axis=0, return_counts=True)
+    background = np.abs(x - colors[np.argmax(counts)]).sum(axis=2) <= 6
+    return float((np.abs(x - y).sum(axis=2) > 30)[background].mean())
 
 
 def test_pin_ghosts_differences_second_car_and_clear(shared_tab: DashboardPage) -> None:
@@ -122,8 +126,9 @@ def test_pin_ghosts_differences_second_car_and_clear(shared_tab: DashboardPage) 
     n = tab.update_number()
     page.get_by_role("button", name="Pin as reference", exact=True).click()
     n = tab.wait_settled(after=n)
-    # the pinned car and its road change ~7 % of the canvas; rendering noise alone ≲ 2 %
-    assert _changed_share(alone, _canvas(tab)) > 0.04, "no second car in the 3D view"
+    # the pinned car and its lane cover ~5 % of the background; redrawing the first car ≲ 0.5 %
+    share = _changed_share(alone, _canvas(tab))
+    assert share > 0.02, f"no second car in the 3D view ({share:.1%} of the background changed)"
     assert page.get_by_text(re.compile("^Pinned:")).count() >= 1
     _set(tab, "k_a [kN/m]", "120")  # a box, not arrow keys: those also move viser's camera
     n = tab.wait_settled(after=n)
@@ -145,7 +150,8 @@ def test_pin_ghosts_differences_second_car_and_clear(shared_tab: DashboardPage) 
         assert not trace_hashes(snap, kind, "pinned"), f"ghosts left in the {kind} plot"
     assert page.locator("table").filter(has_text="current − pinned").count() == 0
     assert _energy_meta(tab, flows=1)["n"] == 1
-    assert _changed_share(alone, _canvas(tab)) < 0.025, "the second car is still there"
+    share = _changed_share(alone, _canvas(tab))
+    assert share < 0.01, f"the second car is still there ({share:.1%} of the background changed)"
 
 
 def test_energy_flows_add_up_to_the_input_within_the_balance_error(
