@@ -133,8 +133,8 @@ def zigzag_ribbon(
     ``2 * coils`` strokes between x = ±``radius`` [m], with straight ends like
     :func:`helix_points`, its triangles given in both windings so it shows from either side.
     About 50 triangles against ~1000 of a :func:`helix_tube`: software WebGL pays for every
-    triangle in every frame. Offsets are horizontal, so the band keeps
-    its width whatever the z scale (the spring's length) it is drawn with.
+    triangle in every frame. Offsets are horizontal, so the band keeps its width whatever the
+    z scale (the spring's length) it is drawn with.
     """
     n = 2 * coils
     z = np.concatenate([[0.0], 0.06 + 0.88 * np.arange(n + 1) / n, [1.0]])
