@@ -21,6 +21,7 @@ import time
 
 import viser
 
+from app.dashboard import viser_fixes
 from app.dashboard.session import ClientSession
 from app.explore.engine import close_all_engines
 from app.paper.data import PaperData
@@ -143,6 +144,7 @@ class DashboardServer:
         self.paper: PaperData | None = PaperData(after=self.warm) if paper else None
         if self.paper is not None:
             self.paper.start()
+        viser_fixes.install()
         self.server = viser.ViserServer(host=host, port=port, label="EMD Suspension Lab",
                                         verbose=False)  # fmt: skip
         if self.server.get_port() != port:  # lost a race for the port: never move silently
