@@ -618,6 +618,20 @@ def test_settle_out_of_range(settle: float) -> None:
     assert settle_index(res, 2.5) == round(2.5 / res.time_step_s)
 
 
+def test_settle_at_the_limit_of_a_record_a_rounding_short() -> None:
+    """ADD's step at the paper's values, 0.5 L_i/R_max = 1/5500 s: 5500 steps end a rounding
+    short of 1 s, and a settle of duration − 0.5 s is still allowed (it was refused)."""
+    p = SuspensionParams()
+    ctrl = controller_from_name("add", p)
+    prof = iso_profile_for_run(road_spectrum("C"), p.speed, 1.0, seed=0)
+    res = simulate(p, ctrl, prof, 1.0)
+    assert res.time_step_s == pytest.approx(0.5 * p.Li / p.R_max, rel=1e-3)
+    assert res.time_s[-1] <= 1.0
+    assert simulation_metrics(res, 0.5).ride_index_m_s2 > 0
+    with pytest.raises(ValueError, match="settle"):
+        simulation_metrics(res, 0.5 + 1e-6)
+
+
 # ---------------------------------------------------------------------------------------------
 # What the integrator did (issue 18): counts of located switches, fallbacks and held steps
 

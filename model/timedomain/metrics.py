@@ -121,7 +121,8 @@ def settle_index(result: SimulationResult, settle_s: float) -> int:
         If ``settle_s`` is negative, not finite, or leaves less than 0.5 s of record.
     """
     duration = float(result.time_s[-1])
-    if not (np.isfinite(settle_s) and 0.0 <= settle_s <= duration - 0.5):
+    # (the record's last time is n·h, which may fall a rounding short of the duration asked)
+    if not (np.isfinite(settle_s) and 0.0 <= settle_s <= duration - 0.5 + 1e-9 * duration):
         raise ValueError(
             f"settle = {settle_s!r} s is out of range: allowed 0 … {max(duration - 0.5, 0):g} s "
             f"(duration − 0.5 s) for a {duration:g} s record"
