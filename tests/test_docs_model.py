@@ -261,6 +261,8 @@ def test_quoted_facts_and_the_frequency_conventions() -> None:
 def test_time_domain_numbers() -> None:
     check("The default step is NUM s", simulate.DEFAULT_TIME_STEP_S)
     check("L_i/R_max, which is NUM ms at the paper's values", 1e3 * P.Li / P.R_max)
+    check("take half of it (not below the NUM µs floor)", 1e6 * limits.MIN_TIME_STEP_S)
+    assert simulate.ACCELERATION_LAW_COIL_FRACTION == 0.5  # "take half of it"
     words = {"eight": 8}
     m = re.search(r"past (\w+) located switches", TEXT)
     assert m and words[m.group(1)] == simulate.MAX_SWITCHES_PER_STEP

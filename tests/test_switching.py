@@ -320,12 +320,10 @@ CONVERGED = 5e-4  # h/16 against h/32
 # Known to miss the bound at the default step (R 0.6–20 Ω, R_max/R_min = 33): the two-state laws
 # chatter along ż_s = 0, where the law's surface has relative degree 2 in R (R acts on di/dt, the
 # current on z̈_s), so no Filippov sliding applies and the chatter is resolved only below h/4
-# (hybrid: 1.3 % in MTD at h, h/2 and h/4, 6e-6 at h/8); SH-ADD on the washboard converges at
-# first order there (MST 0.57 % at h, 0.07 % at h/2). Strict: a fix makes these cases pass.
+# (hybrid: 1.3 % in MTD at h, h/2 and h/4, 6e-6 at h/8). Strict: a fix makes these cases pass.
 KNOWN_OVER_BOUND = {
     "C30-1/R-0.6-20/skyhook": "energy_friction_j 0.89 % at h (0.66 % at h/2)",
     "C30-3/R-0.6-20/hybrid": "MTD 1.3 % at h, h/2, h/4: chattering along ż_s = 0",
-    "washboard/R-0.6-20/sh-add": "MST 0.57 % at h, 0.07 % at h/2",
 }
 MATRIX = [
     pytest.param(r, p, c, id="/".join((r, p, c)), marks=[pytest.mark.xfail(

@@ -47,6 +47,13 @@ RK4 (Cox & Matthews 2002) on a fixed output grid t = k·h, restarted at every sw
   time constant L_i/R_max: after each switch of R the current relaxes at R/L_i, and with
   R·h/L_i ≫ 1 that transient would fall inside one step, where the stage quadrature of the
   energies cannot resolve it (the balance error reached 5 % at R_max = 30 Ω, L_i = 0.5 mH).
+  ADD and SH-ADD switch (and slide) on z̈_s, which contains i itself: their step is half the
+  coil time constant (not below the 10 µs floor). On the washboard (a 5 mm, 1 m sine at
+  12 m/s) with R 0.6–20 Ω their metrics converge at fourth order but with a large constant,
+  in a slow mode of the body: at L_i/R_max the other metrics were within 0.07 % while the
+  maximum suspension travel was 0.57 % (SH-ADD) and 0.28 % (ADD) off the converged value; at
+  half of it 0.07 % and 0.02 %. With L_i = 4 mH the capacitor energy was 0.99 % and 0.63 %
+  off at L_i/R_max, 0.02 % and 0.08 % at half.
 * the energies ∫Φ i v dt, ∫R i² dt and ∫c_e v² dt are integrated as extra states with the
   same stages, so the balance Φ∫iv = ½L_i i² + ∫R i² + ½c_cap E² checks the integrator.
 
@@ -72,7 +79,14 @@ from model.limits import (
 from model.params import SuspensionParams
 from model.roads.profiles import RoadProfile, RoadProfileError
 from model.timedomain import loop, step
-from model.timedomain.controllers import CONTROLLER_NAMES, PASSIVE, Controller, controller_from_name
+from model.timedomain.controllers import (
+    ADD,
+    CONTROLLER_NAMES,
+    PASSIVE,
+    SH_ADD,
+    Controller,
+    controller_from_name,
+)
 
 __all__ = [
     "IntegratorCounts",
@@ -81,6 +95,7 @@ __all__ = [
     "integrate",
     "road_input",
     "DEFAULT_TIME_STEP_S",
+    "ACCELERATION_LAW_COIL_FRACTION",
     "default_time_step",
     "MAX_DURATION_S",
     "warm_up",
@@ -89,6 +104,9 @@ __all__ = [
 DEFAULT_TIME_STEP_S = 2e-4
 # Switches located per step at most; past that (sliding, chattering) the state is held.
 MAX_SWITCHES_PER_STEP = 8
+ACCELERATION_LAW_COIL_FRACTION = 0.5
+"""The step of ADD and SH-ADD as a fraction of the coil time constant L_i/R_max (module
+docstring)."""
 
 
 @dataclass(frozen=True)
@@ -255,7 +273,9 @@ def default_time_step(params: SuspensionParams, controller: Controller) -> float
 
     2e-4 s, shortened where the parameters are stiffer than the paper's: to 1/ω and 1.5/λ of
     the fastest oscillation and damping rate (accuracy and stability of the RK4 part), and, for
-    switching controllers, to the coil time constant L_i/R_max (see the module docstring).
+    switching controllers, to the coil time constant L_i/R_max — for ADD and SH-ADD to
+    :data:`ACCELERATION_LAW_COIL_FRACTION` of it, not below :data:`MIN_TIME_STEP_S` (see the
+    module docstring).
 
     Raises
     ------
@@ -266,7 +286,10 @@ def default_time_step(params: SuspensionParams, controller: Controller) -> float
     omega, damping = _fastest_rates(params, params.R_min if switching else params.R)
     h = min(DEFAULT_TIME_STEP_S, 1.0 / omega, 1.5 / damping)
     if switching:
-        h = min(h, params.Li / params.R_max)
+        coil = params.Li / params.R_max
+        h = min(h, coil)
+        if controller.kind in (ADD, SH_ADD):
+            h = min(h, max(ACCELERATION_LAW_COIL_FRACTION * coil, MIN_TIME_STEP_S))
     if h < MIN_TIME_STEP_S:
         raise ValueError(
             f"these parameters are too stiff to simulate: they need a time step of {h:.2g} s, "
