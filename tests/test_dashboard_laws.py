@@ -141,6 +141,14 @@ def test_the_readout_has_a_row_for_each_metric_of_the_model(hybrid) -> None:
             np.testing.assert_allclose(values, expected, rtol=5e-3)  # printed to 3 digits
 
 
+def test_the_readout_of_the_default_runs_has_no_integrator_caution(hybrid) -> None:
+    """Every run starts from rest on its switching surfaces; that first switch, at t = 0, is not
+    one the integrator failed to locate (the readout cautioned every law for it)."""
+    freq, time = hybrid
+    assert all(run.series.integrator.step_end_fallbacks == 0 for run in time.runs.values())
+    assert "step's end" not in metrics_markdown(freq, time)
+
+
 def test_the_readout_cautions_a_run_with_step_end_fallbacks(hybrid) -> None:
     freq, time = hybrid
     if "integrator" not in {f.name for f in dataclasses.fields(SimulationResult)}:

@@ -658,8 +658,9 @@ def test_a_passive_run_has_circuit_switches_only() -> None:
     assert n.located_switches == n.located_circuit_switches
     # every reversal of ż_sE ends a regeneration stroke and, later, starts one: ≥ 1 switch each
     assert n.located_circuit_switches >= _sign_changes(res.vs_m_s - res.vemd_m_s) > 10
-    # the one step-end switch is the first step: from rest every switching function is zero
-    assert n.step_end_fallbacks <= 1 and n.held_steps == 0
+    # the first step's switch (from rest every switching function is zero) is at t = 0: not a
+    # switch the integrator failed to locate
+    assert n.step_end_fallbacks == 0 and n.held_steps == 0
 
 
 def test_the_on_off_skyhook_switches_where_its_product_changes_sign() -> None:

@@ -6,7 +6,8 @@ controller or of the rectified circuit located inside it (:mod:`model.timedomain
 Besides the outputs, :func:`run` counts (:data:`COUNT_NAMES`): the switches located inside a
 step (restarts at a located zero, split by what changed — the law's branch, the circuit — a
 switch may change both), the *step-end fallbacks* (the discrete state changed over a step but
-no zero was located, so the switch is taken at the step's end) and the *held steps* (the
+no zero was located, so the switch is taken at the step's end; not the first step's: from
+rest every switching function is zero, and the switch is at t = 0) and the *held steps* (the
 bound on located switches per step was reached with a switch still pending, or the circuit
 chattered and dissipation was held; the switch is then taken at the step's end).
 
@@ -214,7 +215,7 @@ def _make_run(helpers: str) -> Any:
                 if code_new < 0 or hs - tau < _TAU_MIN * h:
                     # none found (a switch falls back to the step's end), or at the step's end
                     if code1 != code and code_new < 0:
-                        fallbacks += 1
+                        fallbacks += int(n > 0)  # (the first step's switch is at t = 0)
                     elif code1 != code:
                         located += 1
                         located_law += int(code1 // 3 != code // 3)
