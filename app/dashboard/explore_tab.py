@@ -26,7 +26,14 @@ import viser
 from viser import Icon
 
 from app.dashboard.engine_job import EngineJob
-from app.dashboard.specs import ADVANCED, SLIDERS, ControlSpec, r_c_range, set_value
+from app.dashboard.specs import (
+    ADVANCED,
+    SLIDERS,
+    ControlSpec,
+    r_c_range,
+    set_value,
+    show_running,
+)
 from app.explore.engine import EngineError, StudyCancelledError, run_study
 from app.explore.figures import pareto_scatter_spec
 from app.plots import PrebuiltFigure, placeholder_figure
@@ -232,10 +239,7 @@ class ExploreTab:
             self.status.content = f"**⚠ {exc}**"
             self._report(f"study not started: {exc}")
             return None
-        self.run_button.disabled = True
-        self.cancel_button.disabled = False
-        set_value(self.progress, 0.0)
-        self.progress.visible = True
+        show_running(self.run_button, self.cancel_button, self.progress, True)
         ignored = f" ({', '.join(study.ignored)} do(es) not act on it)" if study.ignored else ""
         self.status.content = (
             f"running up to {study.samples * study.n_seeds} simulations of "
@@ -274,9 +278,7 @@ class ExploreTab:
         except (EngineError, StudyError) as exc:
             self.status.content = f"**⚠ the study failed: {exc}**"
         finally:
-            self.progress.visible = False
-            self.run_button.disabled = False
-            self.cancel_button.disabled = True
+            show_running(self.run_button, self.cancel_button, self.progress, False)
 
     def _show(self, result: StudyResult, gen: int) -> None:
         if self.job.closed:

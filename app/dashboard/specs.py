@@ -24,6 +24,7 @@ from model.timedomain.controllers import CONTROLLER_LABELS, CONTROLLER_NAMES
 from model.timedomain.timeseries import OUT_COLUMNS
 
 __all__ = [
+    "show_running",
     "InputError",
     "set_value",
     "user_only",
@@ -57,6 +58,15 @@ def set_value(handle: Any, value: T) -> None:
     ignore it.
     """
     handle.value = value
+
+
+def show_running(run: Any, cancel: Any, progress: Any, running: bool) -> None:
+    """A background job's controls: while ``running`` Run is disabled, Cancel enabled and the
+    progress bar shown (from 0); else the reverse, the bar hidden."""
+    run.disabled, cancel.disabled = running, not running
+    if running:
+        set_value(progress, 0.0)
+    progress.visible = running
 
 
 def user_only(callback: Callable[[Any], None]) -> Callable[[Any], None]:

@@ -35,7 +35,7 @@ from viser import Icon
 from viser._gui_handles import GuiProgressBarHandle  # not exported by viser 1.1.1
 
 from app.dashboard.engine_job import EngineJob
-from app.dashboard.specs import set_value
+from app.dashboard.specs import set_value, show_running
 from app.dashboard.state import TabState
 from app.dashboard.strategies_view import (
     STRATEGY_ENTRIES,
@@ -206,9 +206,7 @@ class StrategiesTab:
             h.status.content = f"**⚠ {exc}**"
             self._report(f"strategy table not started: {exc}")
             return None
-        h.run.disabled, h.cancel.disabled = True, False
-        set_value(h.progress, 0.0)
-        h.progress.visible = True
+        show_running(h.run, h.cancel, h.progress, True)
         h.status.content = (
             f"running {table.size().runs} simulations ({len(table.entries())} entries × "
             f"{table.n_seeds} road seeds × {table.duration_s:g} s)…"
@@ -248,8 +246,7 @@ class StrategiesTab:
         except (EngineError, StudyError) as exc:
             h.status.content = f"**⚠ the table failed: {exc}**"
         finally:
-            h.progress.visible = False
-            h.run.disabled, h.cancel.disabled = False, True
+            show_running(h.run, h.cancel, h.progress, False)
 
     @staticmethod
     def _summary(result: TableResult, seconds: float) -> str:
