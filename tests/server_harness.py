@@ -78,8 +78,10 @@ class ServerProcess:
     port : int, optional
         Default: a free port.
     timeout_s : float, optional
-        How long to wait for the server to be ready; default 60 s, or 240 s with
-        ``wait_paper`` (a cold start compiles the simulation, ~30 s, before the paper's runs).
+        How long to wait for the server to be ready; default 180 s, or 300 s with
+        ``wait_paper``. Ready means the simulation kernel is loaded: on a cold numba cache
+        (a clean clone, a test run alone) the server compiles it first, 45 s of CPU here and
+        over a minute on a slow CI machine; ``./scripts/test`` fills the cache beforehand.
     wait_paper : bool
         Also wait until the paper's figures (the "Paper" tab) are computed, so that this
         background work does not overlap a measurement.
@@ -105,7 +107,7 @@ class ServerProcess:
             env=env,
         )
         if timeout_s is None:
-            timeout_s = 240.0 if wait_paper else 60.0
+            timeout_s = 300.0 if wait_paper else 180.0
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
             if self.proc.poll() is not None:
