@@ -77,12 +77,31 @@ def _figure(tab: StrategiesTab) -> dict[str, Any]:
     return json.loads(tab.handles.plot.figure.to_json())
 
 
+def _start_small_table(strategies: StrategiesTab) -> None:
+    set_value(strategies.handles.seeds, 2)
+    set_value(strategies.handles.duration, 2.0)
+    strategies.start()
+
+
+@pytest.fixture
+def computed(tab: tuple[StrategiesTab, Page]) -> tuple[StrategiesTab, Page]:
+    """The module's tab holding a complete small table of CURRENT (2 seeds × 2 s), computed
+    here unless an earlier test left one: each test also passes alone or on its own worker."""
+    strategies, page = tab
+    page.state = dataclasses.replace(page.state, inputs=CURRENT, time_scenario=CURRENT)
+    strategies.follow()
+    result = strategies.result
+    if result is None or not result.complete or result.table.n_seeds != 2 or strategies.stale():
+        _start_small_table(strategies)
+        _wait_done(strategies)
+    assert strategies.result is not None and strategies.result.complete
+    return tab
+
+
 def test_a_table_of_the_tabs_settings_fills_the_picture(tab: tuple[StrategiesTab, Page]) -> None:
     strategies, _ = tab
     h = strategies.handles
-    set_value(h.seeds, 2)
-    set_value(h.duration, 2.0)
-    strategies.start()
+    _start_small_table(strategies)
     assert h.run.disabled and not h.cancel.disabled and h.progress.visible
     _wait_done(strategies)
     assert not h.run.disabled and h.cancel.disabled and not h.progress.visible
@@ -111,9 +130,9 @@ def test_a_table_of_the_tabs_settings_fills_the_picture(tab: tuple[StrategiesTab
 
 
 def test_stale_after_a_settings_change_and_not_after_a_law_change(
-    tab: tuple[StrategiesTab, Page],
+    computed: tuple[StrategiesTab, Page],
 ) -> None:
-    strategies, page = tab
+    strategies, page = computed
     assert strategies.result is not None
     page.state = dataclasses.replace(page.state, inputs=CURRENT.replace(controller="lqr"))
     strategies.follow()
@@ -131,9 +150,9 @@ def test_stale_after_a_settings_change_and_not_after_a_law_change(
 
 
 def test_use_this_law_sets_the_strategy_and_the_ring_follows(
-    tab: tuple[StrategiesTab, Page],
+    computed: tuple[StrategiesTab, Page],
 ) -> None:
-    strategies, page = tab
+    strategies, page = computed
     h = strategies.handles
     assert "hybrid:alpha=0.5" in h.law.options
     set_value(h.law, "hybrid:alpha=0.5")
@@ -184,9 +203,7 @@ def test_cancel_stops_a_running_table(tab: tuple[StrategiesTab, Page]) -> None:
 def test_close_stops_the_watcher_and_the_cluster(server: viser.ViserServer) -> None:
     page = Page()
     strategies = _tab(server, page)
-    set_value(strategies.handles.seeds, 2)
-    set_value(strategies.handles.duration, 2.0)
-    strategies.start()
+    _start_small_table(strategies)
     strategies.close()  # while the table starts its cluster
     _wait_done(strategies)
     strategies.watcher.join(2)
