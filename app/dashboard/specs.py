@@ -24,9 +24,9 @@ from model.timedomain.controllers import CONTROLLER_LABELS, CONTROLLER_NAMES
 from model.timedomain.timeseries import OUT_COLUMNS
 
 __all__ = [
-    "show_running",
     "InputError",
     "set_value",
+    "show_running",
     "user_only",
     "ControlSpec",
     "SLIDERS",
