@@ -16,6 +16,7 @@ import pytest
 from app.dashboard.server import DashboardServer
 from app.dashboard.session import ClientSession
 from app.dashboard.specs import set_value
+from app.dashboard.state import TabState
 from tests.server_harness import HeadlessTab, free_port
 
 pytestmark = pytest.mark.server
@@ -137,4 +138,6 @@ def test_a_closed_tab_releases_its_threads(dashboard: DashboardServer) -> None:
         assert session.worker.alive and session.animator.alive
     _wait(lambda: client_id not in dashboard.sessions, "the disconnect")
     _wait(lambda: not session.worker.alive and not session.animator.alive, "the threads' end")
-    assert session.state.time is None and session.state.freq is None
+    # close() drops the results right after both threads end: wait for it, not race it
+    _wait(lambda: session.state.time is None and session.state.freq is None, "the results' drop")
+    assert session.state == TabState()
