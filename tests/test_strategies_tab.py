@@ -139,7 +139,9 @@ def test_stale_after_a_settings_change_and_not_after_a_law_change(
     assert not strategies.stale() and strategies.handles.stale.content == ""
     faster = CURRENT.replace(params=CURRENT.params.replace(speed=25.0))
     page.state = dataclasses.replace(page.state, inputs=faster)
-    time.sleep(0.6)  # the watcher follows the state by itself
+    deadline = time.monotonic() + 10  # the watcher follows the state by itself (every 0.25 s)
+    while "stale" not in strategies.handles.stale.content and time.monotonic() < deadline:
+        time.sleep(0.05)
     assert strategies.stale() and "stale" in strategies.handles.stale.content
     assert _figure(strategies)["layout"]["meta"]["stale"] is True
     page.state = dataclasses.replace(page.state, inputs=CURRENT)
@@ -232,9 +234,10 @@ def test_in_a_session_use_this_law_goes_through_the_owner_and_disconnect_closes(
             assert session.model.handles.strategy.value.startswith("SAEMSS-A")
             strategies = session.strategies
         deadline = time.monotonic() + 30
-        while dashboard.sessions and time.monotonic() < deadline:
+        # the server forgets the tab, then its close() closes the tab's parts: wait for both
+        while (dashboard.sessions or not strategies.job.closed) and time.monotonic() < deadline:
             time.sleep(0.05)
-        strategies.watcher.join(2)
+        strategies.watcher.join(10)
         assert not strategies.watcher.is_alive() and strategies.job.closed
     finally:
         dashboard.stop()
