@@ -282,17 +282,21 @@ class TimeStep:
         (:func:`model.timedomain.simulate.default_time_step`).
     note : str or None
         Why ``time_step_s`` is finer than the default (the resolution rule), or None.
+    reason : str
+        Why the run uses ``time_step_s``, whether refined or not: the note, or the law's
+        default step with the road's finest feature and the steps it passes in.
     """
 
     time_step_s: float
     default_step_s: float
     note: str | None = None
+    reason: str = ""
 
 
 def choose_time_step(
-    default_step_s: float, feature: RoadFeature | None, speed_m_s: float
+    default_step_s: float, feature: RoadFeature | None, speed_m_s: float, law: str | None = None
 ) -> TimeStep:
-    """The default step, refined so that ``feature`` passes in ≥ 20 steps (docs/model.md §3).
+    """The default step, refined so that ``feature`` passes in ≥ 20 steps (docs/model.md §3.4).
 
     Parameters
     ----------
@@ -302,6 +306,9 @@ def choose_time_step(
         The road's finest feature (None: nothing to resolve, e.g. a step).
     speed_m_s : float
         Vehicle speed [m/s].
+    law : str, optional
+        The controller's name, for the reason (``"the default step of the hybrid law"``;
+        without it ``"the law's default step"``).
 
     Raises
     ------
@@ -309,17 +316,25 @@ def choose_time_step(
         If not even :data:`MIN_TIME_STEP_S` resolves the feature (:func:`check_resolvable`).
     """
     check_resolvable(feature, speed_m_s)
+    default = f"the default step of the {law} law" if law else "the law's default step"
+    default += f", {default_step_s:.3g} s"
     if feature is None:
-        return TimeStep(default_step_s, default_step_s)
+        reason = f"{default}: the road has no feature to resolve"
+        return TimeStep(default_step_s, default_step_s, reason=reason)
     needed = resolving_step_s(feature, speed_m_s)
     if needed >= default_step_s:
-        return TimeStep(default_step_s, default_step_s)
+        steps = feature.passing_time_s(speed_m_s) / default_step_s
+        reason = (
+            f"{default}: {feature.text(speed_m_s)}, in {steps:.3g} steps (at least "
+            f"{MIN_STEPS_PER_FEATURE} needed)"
+        )
+        return TimeStep(default_step_s, default_step_s, reason=reason)
     step = max(needed, MIN_TIME_STEP_S)
     note = (
         f"time step {step:.3g} s instead of {default_step_s:.3g} s: {feature.text(speed_m_s)}, "
         f"resolved by {MIN_STEPS_PER_FEATURE} steps"
     )
-    return TimeStep(step, default_step_s, note)
+    return TimeStep(step, default_step_s, note, note)
 
 
 def check_time_step(time_step_s: float) -> float:

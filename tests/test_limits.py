@@ -30,7 +30,7 @@ from model.roads.events import (
     sine_interpolation_error,
     sine_samples_per_period,
 )
-from model.roads.profiles import RoadProfile, sampled_finest_feature
+from model.roads.profiles import RoadProfile
 from model.roads.synthesis import FINEST_WAVELENGTH_M, SYNTHESIS_PERIOD_M
 from model.scenario import PROFILE_ROAD, Scenario, ScenarioError
 
@@ -166,24 +166,61 @@ def test_a_feature_not_even_the_smallest_step_resolves_is_refused() -> None:
         (0.25, 20.0, True),
     ],
 )
-def test_a_loaded_profile_is_refused_only_for_spacings_under_1e4_s_times_v(
+def test_white_noise_content_is_refused_only_for_spacings_under_1e4_s_times_v(
     spacing_m: float, speed: float, accepted: bool
 ) -> None:
-    """The rule of model/roads/profiles.py: twice the median spacing in ≥ 20 steps, refused
-    for Δx < 10⁻⁴ s · v (2 mm at 20 m/s, 1 cm at 100 m/s)."""
+    """White noise sampled every Δx has content up to its samples' Nyquist wavelength 2 Δx
+    (model/roads/content.py): it must pass in ≥ 20 steps, so it is refused for
+    Δx < 10⁻⁴ s · v (2 mm at 20 m/s, 1 cm at 100 m/s) with the message of the resolution rule,
+    and run at a step of Δx/(10 v) where that is under the default (a spectrum's estimate of
+    2 Δx: within 2 %, the width of a frequency bin of the shortest record here, 96 samples)."""
     x = np.arange(0.0, speed * 1.2, spacing_m)
-    profile = RoadProfile("distance", x, 0.001 * np.sin(x), name="measured")
-    feature = sampled_finest_feature(profile)
-    assert feature.size == pytest.approx(2 * spacing_m, rel=1e-9)
+    z = 1e-5 * spacing_m * np.random.default_rng(3).standard_normal(x.size)
+    profile = RoadProfile("distance", x, z, name="noise")
+    feature = profile.content_feature
+    assert feature is not None
+    assert feature.size == pytest.approx(2 * spacing_m, rel=0.02)
     params = SuspensionParams(speed=speed)
     build = lambda: Scenario(params, road=PROFILE_ROAD, profile=profile, duration_s=1.0)  # noqa: E731
     if not accepted:
-        with pytest.raises(ScenarioError, match="twice the median sample spacing"):
+        with pytest.raises(ScenarioError) as exc:
             build()
+        for needle in ("the finest wavelength of 'noise'", "fewer than 20 steps even at the "
+                       "smallest time step 1e-05 s, so the run cannot resolve it"):  # fmt: skip
+            assert needle in str(exc.value)
         return
     step = build().time_step()
-    assert step.time_step_s == pytest.approx(min(2e-4, spacing_m / (10 * speed)), rel=1e-9)
+    assert step.time_step_s == pytest.approx(min(2e-4, spacing_m / (10 * speed)), rel=0.02)
     assert (step.note is None) == (step.time_step_s == step.default_step_s)
+
+
+def test_smooth_content_runs_at_the_default_step_however_finely_sampled() -> None:
+    """The same 1 m sine sampled every 0.25 m, 5 mm or 1 mm: one finest feature (its
+    wavelength), the default step at 20 m/s — the spacing no longer counts."""
+    for spacing in (0.25, 0.005, 0.001):
+        x = np.arange(0.0, 30.0 + spacing / 2, spacing)
+        profile = RoadProfile("distance", x, 0.002 * np.sin(2 * np.pi * x), name="sine")
+        assert profile.content_feature is not None
+        assert 0.9 < profile.content_feature.size <= 1.0
+        step = Scenario(road=PROFILE_ROAD, profile=profile, duration_s=1.0).time_step()
+        assert step.time_step_s == step.default_step_s == 2e-4 and step.note is None
+        assert step.reason.startswith("the default step of the passive law, 0.0002 s: ")
+        assert "the finest wavelength of 'sine'" in step.reason
+
+
+def test_the_reason_names_the_default_step_and_the_feature() -> None:
+    iso = RoadFeature(FINEST_WAVELENGTH_M, "distance", "the ISO road's finest wavelength")
+    step = limits.choose_time_step(2e-4, iso, 20.0, "hybrid")
+    assert step.reason == (
+        "the default step of the hybrid law, 0.0002 s: the ISO road's finest wavelength "
+        "0.3534 m passes in 0.0177 s at 20 m/s (72 km/h), in 88.3 steps (at least 20 needed)"
+    )
+    assert limits.choose_time_step(2e-4, None, 20.0).reason == (
+        "the law's default step, 0.0002 s: the road has no feature to resolve"
+    )
+    sine = RoadFeature(0.05, "distance", "the sine's wavelength")
+    refined = limits.choose_time_step(2e-4, sine, 20.0)
+    assert refined.reason == refined.note
 
 
 # ---------------------------------------------------------------------------------------------

@@ -26,7 +26,7 @@ from hypothesis import HealthCheck, event, example, given, settings
 from hypothesis import strategies as st
 
 from app.cli.main import main
-from app.dashboard.files import read_road_upload, read_scenario_upload
+from app.dashboard.panels.files import read_road_upload, read_scenario_upload
 from model import limits
 from model.params import PARAM_UNITS, SuspensionParams
 from model.roads.events import EVENT_KINDS

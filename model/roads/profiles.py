@@ -5,13 +5,12 @@ The paper's measured Tehran road (its Fig. 12) is not published; its stand-ins a
 event road (:mod:`model.roads.events`), or one loaded by :func:`load_profile_csv` from a file
 with header ``distance_m,elevation_m`` or ``time_s,elevation_m``.
 
-The finest feature of a loaded profile (:func:`sampled_finest_feature`, for the resolution rule
-of docs/model.md §3) follows from its sample spacing: twice the median spacing, the shortest
-wavelength its samples represent (Nyquist; the median, so that a few close samples do not
-count). A run must pass it in 20 time steps: a profile sampled every Δx is run at a step of at
-most Δx/(10 v) and refused only if that is below 10⁻⁵ s, i.e. for Δx < 10⁻⁴ s · v (2 mm at
-20 m/s, 1 cm at 100 m/s): a profile sampled every 1 cm or more runs at every speed up to
-100 m/s (360 km/h).
+The finest feature of a loaded profile (:attr:`RoadProfile.content_feature`, for the resolution
+rule of docs/model.md §3.4) follows from its content, not its sample spacing: the shortest
+wavelength (period) that still carries 99 % of its slope (elevation-rate) variance, from its
+spectrum (:mod:`model.roads.content`). A profiler samples every millimetre, an accelerometer
+at 20 kHz, far finer than the road's content: such a profile runs at the law's default step
+unless its content itself is fine.
 """
 
 from __future__ import annotations
@@ -19,6 +18,7 @@ from __future__ import annotations
 import hashlib
 import io
 import os
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from model.limits import RoadFeature
+from model.roads.content import content_finest_feature
 
 __all__ = [
     "RoadProfile",
@@ -40,7 +41,6 @@ __all__ = [
     "MAX_SLOPE",
     "MAX_VERTICAL_SPEED_M_S",
     "check_plausible",
-    "sampled_finest_feature",
 ]
 
 
@@ -111,6 +111,13 @@ class RoadProfile:
         h.update(self.elevation_m.tobytes())
         return h.hexdigest()
 
+    @cached_property
+    def content_feature(self) -> RoadFeature | None:
+        """The finest feature of the profile's content (:mod:`model.roads.content`): the
+        shortest wavelength [m] (period [s]) still carrying 99 % of its slope variance; None
+        where it has no slope content (constant, a constant grade). Computed once."""
+        return content_finest_feature(self.axis, self.x, self.elevation_m, self.name)
+
     def max_duration_s(self, speed_m_s: float) -> float:
         """Longest time the profile covers at ``speed_m_s`` [m/s], starting at its first sample."""
         span = float(self.x[-1] - self.x[0])
@@ -124,16 +131,6 @@ class RoadProfile:
         t = np.asarray(time_s, dtype=float)
         pos = self.x[0] + (t if self.axis == "time" else speed_m_s * t)
         return np.interp(pos, self.x, self.elevation_m)
-
-
-def sampled_finest_feature(profile: RoadProfile) -> RoadFeature:
-    """The finest feature of a loaded profile: twice its median sample spacing [m] or [s].
-
-    See the module docstring (the resolution rule of docs/model.md §3).
-    """
-    spacing = 2.0 * float(np.median(np.diff(profile.x)))
-    unit = "spacing" if profile.axis == "distance" else "time spacing"
-    return RoadFeature(spacing, profile.axis, f"twice the median sample {unit} of {profile.name!r}")
 
 
 def check_plausible(
@@ -230,6 +227,38 @@ def _parse_rows(rows: list[str], label: str) -> NDArray[np.float64]:
     return values
 
 
+def _header_line(text: str) -> tuple[int, str | None]:
+    """(lines up to and including the first non-blank one, that line stripped), or (0, None)."""
+    for k, line in enumerate(io.StringIO(text)):
+        if line.strip():
+            return k + 1, line.strip()
+    return 0, None
+
+
+def _fast_rows(text: str, skip: int) -> NDArray[np.float64] | None:
+    """The data rows after ``skip`` lines as an (n, 2) array of finite numbers, read by numpy's
+    C reader (a 200 001-row file in ~0.1 s, no Python object per cell); None where it cannot
+    read them all as such (then :func:`_parse_rows` reads them and names the line)."""
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # "input contained no data": counted below
+            values = np.loadtxt(
+                io.StringIO(text), delimiter=",", skiprows=skip, comments=None, ndmin=2
+            )
+    except ValueError:
+        return None
+    if values.shape[1:] != (2,) or not np.all(np.isfinite(values)):
+        return None
+    return np.asarray(values, dtype=np.float64)
+
+
+def _check_row_count(rows: int, label: str) -> None:
+    if rows > MAX_CSV_ROWS:
+        raise RoadProfileError(f"{label}: {rows} rows; allowed ≤ {MAX_CSV_ROWS}")
+    if rows < _MIN_CSV_ROWS:
+        raise RoadProfileError(f"{label}: needs at least {_MIN_CSV_ROWS} data rows")
+
+
 def load_profile_csv(
     source: str | os.PathLike[str] | bytes, name: str | None = None
 ) -> RoadProfile:
@@ -249,19 +278,19 @@ def load_profile_csv(
         non-increasing time or distance, fewer than 2 rows. The message says which row.
     """
     text, label = _read_text(source, name)
-    lines = [ln.strip() for ln in io.StringIO(text) if ln.strip()]
-    if not lines:
+    skip, first = _header_line(text)
+    if first is None:
         raise RoadProfileError(f"{label}: the file is empty")
-    header = [h.strip().lower() for h in lines[0].split(",")]
+    header = [h.strip().lower() for h in first.split(",")]
     allowed = "'distance_m,elevation_m' or 'time_s,elevation_m'"
     if len(header) != 2 or header[1] != "elevation_m" or header[0] not in ("distance_m", "time_s"):
-        raise RoadProfileError(f"{label}: header is {lines[0]!r}; expected {allowed}")
-    rows = lines[1:]
-    if len(rows) > MAX_CSV_ROWS:
-        raise RoadProfileError(f"{label}: {len(rows)} rows; allowed ≤ {MAX_CSV_ROWS}")
-    if len(rows) < _MIN_CSV_ROWS:
-        raise RoadProfileError(f"{label}: needs at least {_MIN_CSV_ROWS} data rows")
-    values = _parse_rows(rows, label)
+        raise RoadProfileError(f"{label}: header is {first!r}; expected {allowed}")
+    values = _fast_rows(text, skip)
+    if values is None:  # numpy's reader refused a row: read them one by one to name it
+        rows = [ln.strip() for ln in io.StringIO(text) if ln.strip()][1:]
+        _check_row_count(len(rows), label)
+        values = _parse_rows(rows, label)
+    _check_row_count(values.shape[0], label)
     axis: Literal["distance", "time"] = "distance" if header[0] == "distance_m" else "time"
     check_plausible(axis, values[:, 0], values[:, 1], lambda k: f"{label}, line {k + 2}")
     steps = np.diff(values[:, 0])
