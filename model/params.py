@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Collection
 from dataclasses import dataclass
 from typing import Any
 
@@ -107,9 +108,11 @@ class SuspensionParams:
     c_cap : float
         Capacitor c_cap [F] (10).
     R_min, R_max : float
-        Resistance range of the semi-active controller [Ω] (1.16, 5.5).
+        Resistance range of the semi-active controller [Ω] (1.16, 5.5); R_min < R_max for the
+        laws that read them (:meth:`check_coupled`).
     R_c : float
-        Continuous skyhook constant [Ω] (1.5), R_min < R_c < R_max.
+        Continuous skyhook constant [Ω] (1.5); R_min < R_c < R_max for the laws that read it
+        (:meth:`check_coupled`).
     alpha : float
         Skyhook/groundhook ratio α of the on-off hybrid law [-] (0.2), 0 ≤ α ≤ 1.
     speed : float
@@ -175,16 +178,6 @@ class SuspensionParams:
                 )
         if self.ce < 0.0:
             raise ValueError(f"ce = {self.ce:g} N s/m is out of range: allowed ≥ 0")
-        if self.R_min >= self.R_max:
-            raise ValueError(
-                f"R_min = {self.R_min:g} Ω is out of range: "
-                f"allowed R_min < R_max = {self.R_max:g} Ω"
-            )
-        if not self.R_min < self.R_c < self.R_max:
-            raise ValueError(
-                f"R_c = {self.R_c:g} Ω is out of range: allowed "
-                f"{self.R_min:g} Ω < R_c < {self.R_max:g} Ω (R_min < R_c < R_max)"
-            )
         if not 0.0 <= self.alpha <= 1.0:
             raise ValueError(f"alpha = {self.alpha:g} is out of range: allowed 0 ≤ alpha ≤ 1")
         for name, (low, high, closed) in LAW_PARAM_RANGES.items():
@@ -195,6 +188,31 @@ class SuspensionParams:
                     f"{name} = {value:g} {unit} is out of range: allowed "
                     f"{low:g} {'≤' if closed else '<'} {name} ≤ {high:g} {unit}"
                 )
+
+    def check_coupled(self, reads: Collection[str], law: str) -> None:
+        """Check the ranges that tie parameters together, for a law reading ``reads``.
+
+        R_min < R_max where the law reads R_min or R_max, and R_min < R_c < R_max where it reads
+        R_c (the skyhook laws): a parameter constrains only the laws that read it, so the hybrid
+        law runs with R_min = 2 Ω beside R_c = 1.5 Ω (docs/model.md §1).
+
+        Raises
+        ------
+        ValueError
+            Naming the parameter, its value, what is allowed and the law ``law``.
+        """
+        why = f" (the {law} law reads {{}})"
+        if ({"R_min", "R_max"} & set(reads)) and self.R_min >= self.R_max:
+            raise ValueError(
+                f"R_min = {self.R_min:g} Ω is out of range: "
+                f"allowed R_min < R_max = {self.R_max:g} Ω" + why.format("R_min and R_max")
+            )
+        if "R_c" in reads and not self.R_min < self.R_c < self.R_max:
+            raise ValueError(
+                f"R_c = {self.R_c:g} Ω is out of range: allowed "
+                f"{self.R_min:g} Ω < R_c < {self.R_max:g} Ω (R_min < R_c < R_max)"
+                + why.format("R_c")
+            )
 
     def replace(self, **changes: Any) -> SuspensionParams:
         """Return a copy with ``changes`` applied (validated again).

@@ -31,15 +31,15 @@ from model.roads.events import (
     is_event_road,
     parse_event_road,
 )
-from model.roads.profiles import (
-    RoadProfile,
-    RoadProfileError,
-    check_plausible,
-    sampled_finest_feature,
-)
+from model.roads.profiles import RoadProfile, RoadProfileError, check_plausible
 from model.roads.spectrum import ROAD_NAMES, road_spectrum
 from model.roads.synthesis import FINEST_WAVELENGTH_M, iso_profile_for_run
-from model.timedomain.controllers import CONTROLLER_NAMES, Controller, controller_from_name
+from model.timedomain.controllers import (
+    CONTROLLER_NAMES,
+    Controller,
+    check_law_params,
+    controller_from_name,
+)
 from model.timedomain.metrics import SimulationMetrics, simulation_metrics
 from model.timedomain.simulate import SimulationResult, default_time_step, simulate
 
@@ -130,6 +130,10 @@ class Scenario:
             raise ScenarioError(
                 f"unknown controller {self.controller!r}; allowed: {', '.join(CONTROLLER_NAMES)}"
             )
+        try:
+            check_law_params(self.controller, self.params)
+        except ValueError as exc:
+            raise ScenarioError(str(exc)) from None
         self._check_road()
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise ScenarioError(f"seed = {self.seed!r} is out of range: allowed an integer ≥ 0")
@@ -257,9 +261,10 @@ class Scenario:
     @property
     def finest_feature(self) -> RoadFeature | None:
         """The road's finest wavelength or event length, which a run must resolve
-        (docs/model.md §3); None for a step."""
+        (docs/model.md §3.4): a loaded profile's from its content
+        (:attr:`RoadProfile.content_feature`); None for a step or a road without content."""
         if self.profile is not None:
-            return sampled_finest_feature(self.profile)
+            return self.profile.content_feature
         if self.road_kind == "event":
             return events.finest_feature(parse_event_road(self.road))
         return RoadFeature(FINEST_WAVELENGTH_M, "distance", "the ISO road's finest wavelength")
@@ -273,7 +278,8 @@ class Scenario:
             For parameters too stiff to simulate.
         """
         default = default_time_step(self.params, self.controller_obj())
-        return limits.choose_time_step(default, self.finest_feature, self.params.speed)
+        feature, speed = self.finest_feature, self.params.speed
+        return limits.choose_time_step(default, feature, speed, self.controller)
 
     @property
     def resolution_note(self) -> str | None:

@@ -9,6 +9,7 @@ import math
 import pytest
 
 from model.params import LAW_PARAM_RANGES, PARAM_DESCRIPTIONS, PARAM_UNITS, SuspensionParams
+from model.timedomain.controllers import CONTROLLER_NAMES, IGNORED_PARAMS, controller_from_name
 
 # docs/model.md §1, typed in from the table (not read from the code).
 TABLE_DEFAULTS = {
@@ -143,27 +144,50 @@ def test_negative_ce_rejected_zero_allowed() -> None:
 
 
 @pytest.mark.parametrize(("r_min", "r_max"), [(5.5, 5.5), (6.0, 5.5), (1.16, 1.0)])
-def test_r_min_must_be_below_r_max(r_min: float, r_max: float) -> None:
+def test_r_min_must_be_below_r_max_for_a_law_reading_them(r_min: float, r_max: float) -> None:
+    p = SuspensionParams(R_min=r_min, R_max=r_max, R_c=0.5 * (r_min + r_max))
     with pytest.raises(ValueError) as info:
-        SuspensionParams(R_min=r_min, R_max=r_max)
+        p.check_coupled({"R_min", "R_max"}, "hybrid")
     msg = str(info.value)
     assert msg.startswith(f"R_min = {r_min:g} Ω")
-    assert f"R_min < R_max = {r_max:g} Ω" in msg
+    assert f"R_min < R_max = {r_max:g} Ω" in msg and "hybrid law reads R_min and R_max" in msg
+    p.check_coupled({"R", "alpha"}, "passive")  # a law reading neither is not held to it
 
 
 @pytest.mark.parametrize("r_c", [1.16, 1.0, 5.5, 7.0])
-def test_r_c_must_lie_strictly_inside(r_c: float) -> None:
+def test_r_c_must_lie_strictly_inside_for_a_law_reading_it(r_c: float) -> None:
+    p = SuspensionParams(R_c=r_c)  # constructed: only the laws that read R_c refuse it
     with pytest.raises(ValueError) as info:
-        SuspensionParams(R_c=r_c)
+        p.check_coupled({"R_c", "R_min", "R_max"}, "skyhook")
     msg = str(info.value)
     assert msg.startswith(f"R_c = {r_c:g} Ω")
-    assert "1.16 Ω < R_c < 5.5 Ω" in msg
+    assert "1.16 Ω < R_c < 5.5 Ω" in msg and "skyhook law reads R_c" in msg
+    p.check_coupled({"R_min", "R_max", "alpha"}, "hybrid")
 
 
 def test_r_c_range_follows_r_min_r_max() -> None:
-    assert SuspensionParams(R_min=0.5, R_max=10.0, R_c=8.0).R_c == 8.0
+    SuspensionParams(R_min=0.5, R_max=10.0, R_c=8.0).check_coupled({"R_c"}, "skyhook")
     with pytest.raises(ValueError, match=r"2 Ω < R_c < 3 Ω"):
-        SuspensionParams(R_min=2.0, R_max=3.0, R_c=1.5)
+        SuspensionParams(R_min=2.0, R_max=3.0, R_c=1.5).check_coupled({"R_c"}, "skyhook")
+
+
+def test_each_law_is_held_to_the_ranges_of_the_parameters_it_reads() -> None:
+    """R_min = 2 Ω beside R_c = 1.5 Ω: refused by the laws reading R_c only (IGNORED_PARAMS)."""
+    p = SuspensionParams(R_min=2.0)
+    for name in CONTROLLER_NAMES:
+        if "R_c" in IGNORED_PARAMS[name]:
+            assert controller_from_name(name, p).name == name
+        else:
+            with pytest.raises(ValueError, match=r"R_c = 1.5 Ω is out of range: allowed 2 Ω <"):
+                controller_from_name(name, p)
+    assert {n for n in CONTROLLER_NAMES if "R_c" not in IGNORED_PARAMS[n]} == {
+        "skyhook",
+        "skyhook-physical",
+    }
+    inverted = SuspensionParams(R_min=6.0, R_c=5.0, R=5.5)  # R_min above R_max = 5.5 Ω
+    assert controller_from_name("passive", inverted).name == "passive"
+    with pytest.raises(ValueError, match="R_min = 6 Ω is out of range"):
+        controller_from_name("hybrid", inverted)
 
 
 @pytest.mark.parametrize("alpha", [-0.01, 1.01, 5.0])

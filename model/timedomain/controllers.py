@@ -35,6 +35,7 @@ __all__ = [
     "CONTROLLER_SHORT_LABELS",
     "PAPER_LAWS",
     "IGNORED_PARAMS",
+    "check_law_params",
     "N_LAW",
     "Law",
     "Controller",
@@ -75,6 +76,22 @@ IGNORED_PARAMS: dict[str, frozenset[str]] = {
     "lqr": frozenset({"R", "alpha", "R_c", "f_cross"}),
 }
 """Parameters each resistance law does not use: runs that differ only there are equal."""
+
+
+def check_law_params(name: str, params: SuspensionParams) -> None:
+    """Check the ranges tying parameters together (R_min < R_max, R_min < R_c < R_max) for
+    the parameters the law ``name`` reads only (:meth:`SuspensionParams.check_coupled`).
+
+    Raises
+    ------
+    ValueError
+        For an unknown law (the allowed ones listed) or a range the law's parameters break.
+    """
+    key = name.strip().lower()
+    if key not in IGNORED_PARAMS:
+        raise ValueError(f"unknown controller {name!r}; allowed: {', '.join(CONTROLLER_NAMES)}")
+    reads = set(params.as_dict()) - IGNORED_PARAMS[key]
+    params.check_coupled(reads, key)
 
 
 @njit(cache=True)
@@ -273,8 +290,10 @@ def controller_from_name(name: str, params: SuspensionParams) -> Controller:
     Raises
     ------
     ValueError
-        For an unknown name; the message lists the allowed ones.
+        For an unknown name (the message lists the allowed ones), or R_min, R_max, R_c out of
+        the ranges that tie them, for a law that reads them (:func:`check_law_params`).
     """
+    check_law_params(name, params)
     key = name.strip().lower()
     p = params
     limits = (p.R_min, p.R_max)
