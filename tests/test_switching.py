@@ -22,6 +22,8 @@ from __future__ import annotations
 
 import hashlib
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -485,8 +487,29 @@ def test_any_step_in_range(param_set: str, controller: str) -> None:
 
 def test_cache_of_the_loop_follows_the_helpers_sources() -> None:
     """numba keys run's on-disk cache to its closure: the hash of the helper modules' sources."""
-    cells = [cell.cell_contents for cell in loop.run.py_func.__closure__ or ()]
+    cells = [cell.cell_contents for cell in loop.law_run(PASSIVE).py_func.__closure__ or ()]
     assert loop._helpers_stamp() in cells
+
+
+def test_each_law_has_its_own_compiled_loop_keyed_to_its_kind() -> None:
+    """The loop is compiled per law with the kind a closure constant (numba's cache key)."""
+    kinds = (PASSIVE, HYBRID, SKYHOOK)
+    loops = [loop.law_run(kind) for kind in kinds]
+    assert len({id(f) for f in loops}) == len(kinds)
+    for kind, f in zip(kinds, loops, strict=True):
+        cells = [cell.cell_contents for cell in f.py_func.__closure__ or ()]
+        assert kind in cells and loop.law_run(kind) is f
+
+
+def test_every_laws_loop_loads_from_the_cache_beside_the_others() -> None:
+    """A fresh process loads every law's loop from numba's cache and runs each (two loops of
+    one name once collided there: 'NRT_adapt_ndarray_to_python', 'descr' is NULL)."""
+    code = "from model.timedomain.simulate import warm_up; warm_up(); print('every law ran')"
+    root = Path(loop.__file__).resolve().parents[2]
+    proc = subprocess.run(
+        [sys.executable, "-c", code], cwd=root, capture_output=True, text=True, timeout=1800
+    )
+    assert proc.returncode == 0 and proc.stdout.strip() == "every law ran", proc.stderr[-3000:]
 
 
 def test_helpers_that_inline_other_modules_are_not_cached_on_disk() -> None:
@@ -494,7 +517,7 @@ def test_helpers_that_inline_other_modules_are_not_cached_on_disk() -> None:
     module's code (switching → sliding, controllers, rates) would keep that code's old version."""
     for module in (switching, sliding):
         assert "cache=True" not in Path(str(module.__file__)).read_text(), module.__name__
-    cells = [cell.cell_contents for cell in loop.run.py_func.__closure__ or ()]
+    cells = [cell.cell_contents for cell in loop.law_run(PASSIVE).py_func.__closure__ or ()]
     digest = hashlib.sha256()
     for module in (loop.step, switching, loop.hermite, loop.controllers, loop.rates, sliding):
         digest.update(Path(str(module.__file__)).read_bytes())

@@ -21,6 +21,13 @@ cached ``locate_switch`` would keep the code of a ``sliding`` function it was co
 The helpers of every step are inlined by numba (``inline="always"``), and the loop passes
 them tuples and rows of 2-D arrays rather than 1-D arrays: each array handed to a compiled
 function or swapped costs an atomic reference count, which made up half the loop's time.
+
+The loop is compiled once per law (:func:`law_run`, on the law's first run): the law's kind is
+a closure constant, so every ``kind == …`` test of the inlined helpers is decided at compile
+time and the compiled loop holds that law's switching functions, branches and surfaces only.
+With the kind an argument, the one loop of every law took 1.4–1.8 times as long per step
+(passive, hybrid, Eq. 19; benchmarks/bench_sim.py). Each law's loop is cached on disk apart
+(its kind is part of the closure numba keys the cache to).
 """
 
 from __future__ import annotations
@@ -66,7 +73,7 @@ from model.timedomain.switching import (
     work_state,
 )
 
-__all__ = ["COUNT_NAMES", "N_OUT", "OUT_COLUMNS", "run"]
+__all__ = ["COUNT_NAMES", "N_OUT", "OUT_COLUMNS", "law_run", "run"]
 
 N_OUT = 15
 OUT_COLUMNS: tuple[str, ...] = ("zs", "ze", "zu", "vs", "ve", "vu", "i", "e", "wm", "wr", "wf")
@@ -95,17 +102,16 @@ def _helpers_stamp() -> str:
     return digest.hexdigest()
 
 
-def _make_run(helpers: str) -> Any:
-    """The compiled loop; ``helpers`` (a closure variable) keys numba's cache to the helpers."""
+def _make_run(helpers: str, kind: int) -> Any:
+    """The compiled loop of the law ``kind``; ``helpers`` and ``kind`` (closure variables,
+    constants to numba) key numba's cache to the helpers and the law."""
 
-    @njit(cache=True, nogil=True, error_model="numpy")
     def run(
         h: float,
         n_steps: int,
         road: NDArray[np.float64],
         frame: NDArray[np.float64],
         c: NDArray[np.float64],
-        kind: int,
         coeffs: NDArray[np.float64],
         max_events: int,
     ) -> tuple[NDArray[np.float64], tuple[int, int, int, int, int]]:
@@ -272,7 +278,35 @@ def _make_run(helpers: str) -> Any:
                 derivatives(w, iy, zg_start, held, kind, law, c, ik)
         return out, (located, located_law, located_circuit, fallbacks, held_steps)
 
-    return run
+    # A name of its own per law: numba names the cache files and the compiled symbols after
+    # it, and two laws' loops of one name, loaded from the cache into one process, collided.
+    run.__name__ = run.__qualname__ = f"run_law_{kind}"
+    return njit(cache=True, nogil=True, error_model="numpy")(run)
 
 
-run = _make_run(_helpers_stamp())
+_RUNS: dict[int, Any] = {}
+
+
+def law_run(kind: int) -> Any:
+    """The compiled loop of the law ``kind`` (model.timedomain.controllers' kinds), compiled or
+    loaded from numba's cache on first use."""
+    loop = _RUNS.get(kind)
+    if loop is None:
+        loop = _RUNS[kind] = _make_run(_helpers_stamp(), kind)
+    return loop
+
+
+def run(
+    h: float,
+    n_steps: int,
+    road: NDArray[np.float64],
+    frame: NDArray[np.float64],
+    c: NDArray[np.float64],
+    kind: int,
+    coeffs: NDArray[np.float64],
+    max_events: int,
+) -> tuple[NDArray[np.float64], tuple[int, int, int, int, int]]:
+    """Integrate ``n_steps`` steps of size h [s] of the law ``kind`` (with the law's constants
+    ``coeffs``) from rest, in the law's compiled loop (:func:`law_run`): outputs
+    (N_OUT, n_steps + 1) and the counts of :data:`COUNT_NAMES`."""
+    return law_run(kind)(h, n_steps, road, frame, c, coeffs, max_events)

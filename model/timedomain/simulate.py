@@ -63,7 +63,7 @@ The loop is compiled with numba (``cache=True``: compiled once, then loaded from
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -424,9 +424,11 @@ def integrate(
     )
 
 
-def warm_up() -> None:
-    """Compile (or load from numba's cache) the simulation loop for every controller."""
+def warm_up(names: Sequence[str] = CONTROLLER_NAMES) -> None:
+    """Compile (or load from numba's cache) the simulation loop of each law of ``names``
+    (default every law; each law has a loop of its own, :func:`model.timedomain.loop.law_run`,
+    ~0.5 s to load from the cache)."""
     params = SuspensionParams()
     profile = RoadProfile(axis="time", x=np.array([0.0, 0.1]), elevation_m=np.array([0.0, 0.01]))
-    for name in CONTROLLER_NAMES:
+    for name in names:
         simulate(params, controller_from_name(name, params), profile, 0.01)
