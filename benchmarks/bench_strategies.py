@@ -6,7 +6,7 @@ and the 12-value passive curve, each on 10 road seeds × 20 s, on an embedded cl
 workers. Per repeat it times
 
 * the cluster's start (workers started, compiled loop loaded),
-* the runs (:func:`app.explore.strategies.run_strategy_table`), and
+* the runs (:func:`app.explore.engine.run_study`), and
 * the files (``strategies.csv|.parquet``, ``runs.csv|.parquet``, ``strategies.html``, JSON),
 
 and reports medians over the repeats: the wall time with the cluster start included (target
@@ -36,8 +36,8 @@ import psutil
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from app.explore.engine import Engine  # noqa: E402
-from app.explore.strategies import run_strategy_table, write_strategy_table  # noqa: E402
+from app.explore.engine import Engine, run_study  # noqa: E402
+from app.explore.output import table_output, write_output  # noqa: E402
 from benchmarks._timing import bench_arguments  # noqa: E402
 from model.params import SuspensionParams  # noqa: E402
 from model.studies.runs import RunSetup, run_batch  # noqa: E402
@@ -82,10 +82,10 @@ def one_table(table: StrategyTable, out: Path) -> dict[str, float]:
         t0 = time.perf_counter()
         with Engine(workers=WORKERS) as engine:
             t1 = time.perf_counter()
-            result = run_strategy_table(engine, table)
+            result = run_study(engine, table)
             t2 = time.perf_counter()
         t3 = time.perf_counter()
-        write_strategy_table(out, result)
+        write_output(out, table_output(result))
         t4 = time.perf_counter()
     if not result.complete or any(result.reasons):
         raise RuntimeError(f"the table has entries without results: {result.reasons}")

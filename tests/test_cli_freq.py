@@ -113,6 +113,14 @@ def test_options_reach_the_model(capsys: pytest.CaptureFixture[str]) -> None:
     assert same == data
 
 
+def test_laws_ranges_do_not_bind_the_frequency_models(capsys: pytest.CaptureFixture[str]) -> None:
+    """The Section 2 models read R, not R_min, R_max or R_c: their coupled ranges (a law's,
+    model.params.SuspensionParams.check_coupled) neither refuse nor change the answer."""
+    base = run_json(["--freq-hz", "1,3"], capsys)
+    for extra in (["--set", "R_c=9"], ["--set", "R_min=6"]):
+        assert run_json([*extra, "--freq-hz", "1,3"], capsys) == base
+
+
 def test_custom_road_equals_named_road(capsys: pytest.CaptureFixture[str]) -> None:
     named = run_json(["--road", "D", "--freq-hz", "1"], capsys)
     custom = run_json(["--csp", str(1024e-6 * 0.01), "--waviness", "2", "--freq-hz", "1"], capsys)
@@ -145,8 +153,6 @@ BAD_INPUTS = [
     (["--set", "Li=0"], "Li = 0 H is out of range"),
     (["--set", "ce=-3"], "ce = -3 N s/m is out of range"),
     (["--set", "alpha=1.5"], "alpha = 1.5 is out of range"),
-    (["--set", "R_c=9"], "R_c = 9 Ω is out of range"),
-    (["--set", "R_min=6"], "R_min = 6 Ω is out of range"),
     (["--speed", "0"], "speed = 0 m/s is out of range"),
     (["--speed", "-5"], "speed = -5 m/s is out of range"),
     (["--speed", "abc"], "argument --speed: 'abc' is not a number"),

@@ -37,6 +37,8 @@ JSON_KEYS = {
     "settle_s",
     "duration_s",
     "time_step_s",
+    "default_time_step_s",
+    "time_step_reason",
 }
 CSV_COLUMNS = [
     "time_s",
@@ -70,7 +72,10 @@ def read_csv(path: Path) -> tuple[list[str], np.ndarray]:
 def test_json_summary(capsys, controller: str) -> None:
     data = run_json(capsys, "--controller", controller, "--duration", "2", "--road", "D")
     assert set(data) == JSON_KEYS
+    reason = data.pop("time_step_reason")
     assert all(isinstance(v, float) and math.isfinite(v) for v in data.values())
+    assert reason.startswith(f"the default step of the {controller} law, 0.0002 s: ")
+    assert data["default_time_step_s"] == data["time_step_s"]
     assert data["duration_s"] == pytest.approx(2.0)
     assert data["settle_s"] == pytest.approx(1.0)  # the default on a synthesised road
     assert data["time_step_s"] == pytest.approx(2e-4)
@@ -106,6 +111,14 @@ def test_every_law_runs_and_verify_reports_the_integrator(capsys, controller: st
     line = next(ln for ln in text.splitlines() if ln.strip().startswith("integrator"))
     assert f"{counts['located_switches']} switches located" in line
     assert f"{counts['held_steps']} held steps" in line
+
+
+@pytest.mark.parametrize("controller", ["hybrid", "add"])
+def test_r_min_above_r_c_runs_for_the_laws_that_do_not_read_r_c(capsys, controller: str) -> None:
+    """R_min = 2 Ω beside the default R_c = 1.5 Ω: only the skyhook laws read R_c."""
+    base = run_json(capsys, "--duration", "2", "--controller", controller)
+    raised = run_json(capsys, "--duration", "2", "--controller", controller, "--set", "R_min=2")
+    assert raised["max_suspension_travel_m"] != base["max_suspension_travel_m"]  # R_min is read
 
 
 def test_options_change_the_result(capsys) -> None:
@@ -181,6 +194,59 @@ def test_csv_road_distance_and_time(capsys, tmp_path) -> None:
         assert data["duration_s"] == pytest.approx(2.0)
 
 
+def _iso_csv(path: Path, kind: str, duration_s: float = 2.0) -> Path:
+    """ISO C (seed 0) at 20 m/s, interpolated onto 1 mm or 20 kHz (``kind``), as a CSV."""
+    iso = iso_profile_for_run(road_spectrum("C"), 20.0, duration_s + 0.5, 0)
+    if kind == "20 kHz":
+        x = np.arange(0.0, duration_s + 2.5e-5, 5e-5)
+        head, z = "time_s,elevation_m", np.interp(20.0 * x, iso.x, iso.elevation_m)
+    else:
+        x = np.arange(0.0, 20.0 * duration_s + 5e-4, 0.001)
+        head, z = "distance_m,elevation_m", np.interp(x, iso.x, iso.elevation_m)
+    path.write_text(
+        head + "\n" + "".join(f"{a:.10g},{b:.10g}\n" for a, b in zip(x, z, strict=True))
+    )
+    return path
+
+
+@pytest.mark.parametrize("kind", ["1 mm", "20 kHz"])
+def test_a_finely_sampled_csv_road_runs_at_the_default_step_and_says_why(
+    capsys, tmp_path, kind: str
+) -> None:
+    """The step used and why: in the report's "step chosen" line and in the JSON — the law's
+    default, the road's finest content (ISO C's 0.353 m band edge, 17.7 ms at 20 m/s)."""
+    path = _iso_csv(tmp_path / "road.csv", kind)
+    data = run_json(capsys, "--road", str(path), "--controller", "hybrid")
+    assert data["duration_s"] == pytest.approx(2.0)
+    assert data["time_step_s"] == data["default_time_step_s"] == pytest.approx(2e-4)
+    assert "resolution_note" not in data
+    reason = data["time_step_reason"]
+    length = "wavelength" if kind == "1 mm" else "period"
+    assert reason.startswith(
+        f"the default step of the hybrid law, 0.0002 s: the finest {length} of 'road.csv' "
+        "(the shortest still carrying 99 % of its "
+    )
+    assert "steps (at least 20 needed)" in reason
+    assert main(["sim", "--road", str(path), "--controller", "hybrid"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [ln.split(None, 2)[2] for ln in lines if ln.strip().startswith("step chosen")] == [
+        reason
+    ]
+    assert any(ln.strip().startswith("duration, step        2 s, 0.0002 s") for ln in lines)
+
+
+def _fine_csv(tmp_path: Path) -> str:
+    """White noise every 1 mm: content up to 2 mm, which 20 steps of 10 µs at 20 m/s miss."""
+    x = np.arange(0.0, 30.0, 0.001)
+    z = 1e-5 * np.random.default_rng(0).standard_normal(x.size)
+    path = tmp_path / "fine.csv"
+    path.write_text(
+        "distance_m,elevation_m\n"
+        + "".join(f"{a:.6f},{b:.4e}\n" for a, b in zip(x, z, strict=True))
+    )
+    return str(path)
+
+
 def _bad_csv(tmp_path: Path) -> str:
     path = tmp_path / "bad.csv"
     path.write_text("distance_m,height_m\n0,0\n1,0\n")
@@ -202,13 +268,18 @@ BAD_ARGS = {
     "zero duration": (["--duration", "0"], "duration"),
     "negative duration csv": (["--road", "{short}", "--duration", "-2"], "duration"),
     "csv too short": (["--road", "{short}", "--duration", "5"], "too short"),
+    "csv too fine": (["--road", "{fine}"], "fewer than 20 steps even at the smallest time step"),
     "duration not a number": (["--duration", "abc"], "not a number"),
     "settle too long": (["--duration", "2", "--settle", "1.8"], "settle"),
     "negative settle": (["--duration", "2", "--settle", "-1"], "settle"),
     "set unknown": (["--set", "foo=1"], "unknown parameter"),
     "set not a number": (["--set", "R=abc"], "not a number"),
     "set out of range": (["--set", "R=-3"], "out of range"),
-    "set R_c outside": (["--set", "R_c=9"], "R_c"),
+    "set R_c outside": (["--controller", "skyhook", "--set", "R_c=9"], "R_c = 9 Ω is out of range"),
+    "R_min above R_c, skyhook": (
+        ["--controller", "skyhook", "--set", "R_min=2"],
+        "R_c = 1.5 Ω is out of range: allowed 2 Ω < R_c < 5.5 Ω",
+    ),
     "set no equals": (["--set", "R"], "NAME=VALUE"),
     "negative seed": (["--seed", "-4"], "seed"),
     "speed zero": (["--speed", "0"], "speed"),
@@ -221,6 +292,7 @@ def test_bad_input_exits_2_with_one_line(capsys, tmp_path, case: str) -> None:
     fill = {
         "bad": _bad_csv(tmp_path),
         "short": _short_csv(tmp_path),
+        "fine": _fine_csv(tmp_path),
         "missing": str(tmp_path / "none.csv"),
     }
     args = [a.format(**fill) for a in args]

@@ -54,7 +54,8 @@ def cell(text: str) -> float:
         (["--param", "foo=1:2"], "unknown parameter 'foo'"),
         (["--param", "alpha=0:2"], "alpha = 2 is out of range"),
         (["--param", "alpha=1:0"], "is empty"),
-        (["--param", "R_c=1:5"], "R_c = 1 Ω is out of range"),
+        (["--strategy", "skyhook", "--param", "R_c=1:5"], "R_c = 1 Ω is out of range"),
+        (["--strategy", "hybrid,skyhook", "--param", "R_min=1:3"], "the skyhook law reads R_c"),
         (["--param", "alpha"], "a range is NAME=LO:HI"),
         ([*STUDY, "--samples", "0"], "samples = 0 is out of range"),
         ([*STUDY, "--seeds", "0"], "seeds = 0 is out of range"),
@@ -163,7 +164,9 @@ def test_pareto_flags_in_the_file_equal_brute_force(
 def test_one_and_two_workers_write_the_same_files(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, search: list[str]
 ) -> None:
-    args = [*SMALL, "--param", "R_min=1:4", "--param", "R_c=1.2:5", *search]  # some invalid
+    # R_min < R_c binds the skyhook law: some designs invalid
+    args = [*SMALL, "--strategy", "skyhook", "--param", "R_min=1:4", "--param", "R_c=1.2:5"]
+    args += search
     one = explore(capsys, tmp_path / "one", *args, "--workers", "1")
     two = explore(capsys, tmp_path / "two", *args, "--workers", "2")
     assert (one["workers"], two["workers"]) == (1, 2)
@@ -178,6 +181,20 @@ def test_one_and_two_workers_write_the_same_files(
     if search:
         generations = {int(d["generation"]) for d in designs}
         assert generations == {0, 1} and len(designs) > 6
+
+
+@pytest.mark.slow
+def test_a_study_over_r_min_runs_for_the_laws_that_do_not_read_r_c(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """R_min up to 3 Ω beside R_c = 1.5 Ω: the hybrid and ADD laws read R_min, not R_c."""
+    args = ["--strategy", "hybrid,add", "--param", "R_min=1:3", "--samples", "4"]
+    summary = explore(capsys, tmp_path / "s", *args, "--seeds", "2", "--duration", "2")
+    designs = read_csv(tmp_path / "s" / "designs.csv")
+    assert designs and all(d["valid"] == "true" for d in designs)
+    assert {d["strategy"] for d in designs} == {"hybrid", "add"}
+    assert max(float(d["R_min"]) for d in designs) > 1.5
+    assert summary["n_runs"] == 2 * len(designs)
 
 
 # ----------------------------------------------------------------------------- external cluster

@@ -8,8 +8,9 @@ import signal
 import threading
 import time
 import weakref
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
+from typing import Any
 
 import pytest
 from distributed import LocalCluster
@@ -26,15 +27,13 @@ from app.explore.engine import (
     study_setup,
     worker_environment,
 )
-from app.explore.strategies import run_strategy_table
 from model.studies.definition import Study
 from model.studies.inputs import parse_range
-from model.studies.results import design_table, run_table, summarise
-from model.studies.runs import RunSetup, plan_runs, run_batch
+from model.studies.results import DesignSet, design_table, run_table, summarise
+from model.studies.runs import RunSpec, plan_runs, run_batch
 from model.studies.strategy_table import (
     StrategyTable,
     entries_table,
-    summarise_table,
     table_runs,
 )
 
@@ -172,6 +171,22 @@ def _killer(engine: Engine) -> tuple[Callable[..., None], list[int]]:
     return progress, killed
 
 
+def _same_after_a_killed_worker(
+    study: DesignSet, runs: Sequence[RunSpec], tables: Sequence[Callable[[Any], Any]]
+) -> None:
+    """``run_study`` on two workers, one killed mid-way, gives every one of ``tables`` as
+    ``runs`` computed in this process do."""
+    outcomes = {o.run: o for o in run_batch(study_setup(study), runs)}
+    reference = summarise(study, study.designs(), runs, outcomes)
+    with Engine(workers=2) as two:
+        progress, killed = _killer(two)
+        result = run_study(two, study, progress)
+    assert killed and result.complete
+    assert result.runs == tuple(runs)
+    for table in tables:
+        assert table(result) == table(reference)
+
+
 def test_a_study_survives_a_killed_worker_with_the_same_results() -> None:
     study = Study(
         (parse_range("alpha=0:1"), parse_range("ka=5e4:2e6:log")),
@@ -180,30 +195,15 @@ def test_a_study_survives_a_killed_worker_with_the_same_results() -> None:
         n_seeds=2,
         samples=200,
     )
-    designs = study.designs()
-    runs = plan_runs(designs, study.road_seeds())
-    reference = summarise(
-        study, designs, runs, {o.run: o for o in run_batch(study_setup(study), runs)}
-    )
-    with Engine(workers=2) as two:
-        progress, killed = _killer(two)
-        result = run_study(two, study, progress)
-    assert killed and result.complete
-    assert design_table(result) == design_table(reference)
-    assert run_table(result) == run_table(reference)
+    runs = plan_runs(study.designs(), study.road_seeds())
+    _same_after_a_killed_worker(study, runs, (design_table, run_table))
 
 
 def test_a_strategy_table_survives_a_killed_worker_with_the_same_results() -> None:
     table = StrategyTable(duration_s=10.0, n_seeds=3)
     runs = table.runs()
     assert runs_per_task(10.0) < len(runs) / 2  # several batches: one is still out at the kill
-    reference = summarise_table(table, runs, {o.run: o for o in run_batch(RunSetup(10.0), runs)})
-    with Engine(workers=2) as two:
-        progress, killed = _killer(two)
-        result = run_strategy_table(two, table, progress)
-    assert killed and result.complete
-    assert entries_table(result) == entries_table(reference)
-    assert table_runs(result) == table_runs(reference)
+    _same_after_a_killed_worker(table, runs, (entries_table, table_runs))
 
 
 # ----------------------------------------------------------------------------- external scheduler

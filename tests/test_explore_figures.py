@@ -74,10 +74,14 @@ def test_dashboard_scatter_is_ri_against_mtd_coloured_by_energy(result: StudyRes
 
 def test_files_are_written_and_the_html_opens_offline(result: StudyResult, tmp_path: Path) -> None:
     files = write_study(tmp_path, result)
-    html = files.pareto_html.read_text()
+    assert files.names == (
+        "designs.csv, designs.parquet, runs.csv, runs.parquet, pareto.html, study.json"
+    )
+    assert all(p.parent == tmp_path and p.is_file() for p in files.paths)
+    html = files.path("pareto.html").read_text()
     assert not re.search(r"<script[^>]+src=", html)  # plotly.js is inside, not fetched
     assert r'"label":"RI [m\u002fs\u00b2]"' in html and '"label":"MTD [mm]"' in html
-    with open(files.designs_csv, newline="") as fh:
+    with open(files.path("designs.csv"), newline="") as fh:
         rows = list(csv.DictReader(fh))
     assert [r["valid"] for r in rows] == ["true" if ok else "false" for ok in result.has_result]
     for row, mean in zip(rows, result.mean[:, 0], strict=True):

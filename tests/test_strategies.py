@@ -12,11 +12,12 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from app.dashboard.specs import SLIDERS
+from app.dashboard.panels.specs import SLIDERS
 from app.explore.strategy_figure import strategy_table_spec
 from model.limits import MAX_STUDY_SIMULATED_S
 from model.params import SuspensionParams
 from model.studies.inputs import PASSIVE_CURVE_R_OHM, StudyError
+from model.studies.results import summarise
 from model.studies.runs import RunOutcome
 from model.studies.sampling import road_seeds
 from model.studies.strategy_table import (
@@ -24,7 +25,6 @@ from model.studies.strategy_table import (
     STRATEGY,
     StrategyTable,
     entries_table,
-    summarise_table,
     table_document,
     table_runs,
 )
@@ -104,7 +104,7 @@ def test_runs_are_every_entry_on_the_same_seeds_derived_like_studies() -> None:
 def test_means_and_intervals_are_scipys_t_interval_over_the_seeds() -> None:
     table = StrategyTable(**FAST)
     outcomes = fake_outcomes(table)
-    result = summarise_table(table, table.runs(), outcomes)
+    result = summarise(table, table.designs(), table.runs(), outcomes)
     assert result.complete
     for entry in table.entries():
         x = np.array([outcomes[r.run].metrics for r in table.runs() if r.design == entry.index])
@@ -121,7 +121,7 @@ def test_document_structure_with_a_failed_and_a_pending_entry() -> None:
     outcomes = fake_outcomes(table)
     outcomes[runs[1].run] = RunOutcome(runs[1].run, (), "FloatingPointError: diverged")
     del outcomes[runs[-1].run]
-    result = summarise_table(table, runs, outcomes)
+    result = summarise(table, table.designs(), runs, outcomes)
     doc = json.loads(json.dumps(table_document(result), allow_nan=False))
     names = [e.name for e in table.entries()]
     assert [s["name"] for s in doc["strategies"]] + [p["name"] for p in doc["passive_curve"]] == (
@@ -186,7 +186,7 @@ def test_the_figure_is_comfort_against_road_holding_with_interval_bars_and_energ
     outcomes = fake_outcomes(table, seed=7)
     runs = table.runs()
     outcomes[runs[-1].run] = RunOutcome(runs[-1].run, (), "FloatingPointError: diverged")
-    result = summarise_table(table, runs, outcomes)
+    result = summarise(table, table.designs(), runs, outcomes)
     spec = strategy_table_spec(result)
     curve, *points = spec["data"]
     assert all(t["name"].startswith("simulation: ") for t in spec["data"])

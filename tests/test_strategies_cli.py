@@ -1,4 +1,4 @@
-"""``emd-lab strategies`` (app/cli/strategies.py on app/explore/strategies.py): the JSON's
+"""``emd-lab strategies`` (app/cli/strategies.py on app/cli/studies.py): the JSON's
 structure, each entry's mean and interval recomputed independently through ``Scenario`` and
 scipy, rows redone by ``emd-lab sim``, the passive curve's R grid, the files, bad input."""
 

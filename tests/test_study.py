@@ -15,14 +15,13 @@ from model.limits import LARGE_STUDY_RUNS, LARGE_STUDY_SIMULATED_S, MAX_STUDY_RU
 from model.params import PARAM_UNITS, SuspensionParams
 from model.studies.definition import Study
 from model.studies.inputs import ParamRange, StudyError, parse_range
+from model.studies.intervals import interval_note, t_interval
 from model.studies.objectives import DEFAULT_OBJECTIVES, Objective, ObjectiveError, parse_objectives
 from model.studies.results import (
     PENDING,
     design_table,
-    interval_note,
     run_table,
     summarise,
-    t_interval,
 )
 from model.studies.runs import RunOutcome, plan_runs
 from model.studies.sampling import ROAD_SEED_LIMIT, grid_points_per_axis, road_seeds
@@ -68,8 +67,6 @@ def test_range_text_round_trips() -> None:
     ("ranges", "message"),
     [
         (("alpha=0:2",), "alpha = 2 is out of range: allowed 0 ≤ alpha ≤ 1"),
-        (("R_c=1:5",), "R_c = 1 Ω is out of range"),  # R_c must stay above R_min = 1.16 Ω
-        (("R_c=1.2:5.5",), "R_c = 5.5 Ω is out of range"),
         (("ms=-10:100",), "ms = -10 kg is out of range: allowed > 0"),
         (("ce=-1:5",), "ce = -1 N s/m is out of range"),
         (("R_min=0:3", "R_c=2:4"), "R_min = 0 Ω is out of range: allowed > 0"),
@@ -80,6 +77,25 @@ def test_ranges_outside_the_allowed_range_are_refused(ranges: tuple[str, ...], m
     with pytest.raises(StudyError) as info:
         study(*(parse_range(t) for t in ranges))
     assert message in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("R_c=1:5", "R_c = 1 Ω is out of range"),  # R_c must stay above R_min = 1.16 Ω
+        ("R_c=1.2:5.5", "R_c = 5.5 Ω is out of range"),
+        ("R_min=1:3", "R_c = 1.5 Ω is out of range: allowed 3 Ω < R_c"),  # R_c stays 1.5 Ω
+    ],
+)
+def test_coupled_ranges_bind_the_strategies_that_read_them(text: str, message: str) -> None:
+    """R_min < R_c < R_max holds for the skyhook laws (they read R_c), not for hybrid or ADD."""
+    for strategies in (("skyhook",), ("hybrid", "skyhook-physical")):
+        with pytest.raises(StudyError) as info:
+            study(parse_range(text), strategies=strategies)
+        assert message in str(info.value) and "law reads R_c" in str(info.value)
+    s = study(parse_range(text), strategies=("hybrid", "add"))
+    designs = s.designs_at(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]))
+    assert all(d.valid for d in designs)
 
 
 @pytest.mark.parametrize(
@@ -110,8 +126,11 @@ def test_no_range_is_refused() -> None:
 
 
 def test_coupled_ranges_give_invalid_designs_with_their_reason_never_dropped() -> None:
-    # R_min and R_c sampled independently: some combinations break R_min < R_c.
-    s = study(parse_range("R_min=0.5:3"), parse_range("R_c=1.2:5"), samples=64)
+    # R_min and R_c sampled independently: some combinations break R_min < R_c, which binds
+    # the skyhook law (it reads R_c) and not the hybrid law.
+    ranges = (parse_range("R_min=0.5:3"), parse_range("R_c=1.2:5"))
+    assert all(d.valid for d in study(*ranges, samples=64).designs())
+    s = study(*ranges, samples=64, strategy="skyhook")
     designs = s.designs()
     assert [d.index for d in designs] == list(range(64))
     invalid = [d for d in designs if not d.valid]

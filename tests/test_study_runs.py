@@ -57,7 +57,8 @@ def test_a_run_equals_emd_lab_sim(capsys: pytest.CaptureFixture[str], strategy: 
     for spec, outcome in list(zip(runs, outcomes, strict=True))[::2]:
         assert outcome.ok, outcome.error
         reference = sim_json(capsys, *sim_args(study, spec))
-        assert list(reference) == list(METRIC_KEYS)
+        # the metrics, then why the step was used (emd-lab sim's JSON, docs/cli.md)
+        assert list(reference) == [*METRIC_KEYS, "default_time_step_s", "time_step_reason"]
         for key, value in zip(METRIC_KEYS, outcome.metrics, strict=True):
             assert value == pytest.approx(reference[key], rel=1e-12, abs=1e-300), key
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from app.dashboard.server import serve
+from app.dashboard.spine.server import serve
 
 __all__ = ["run_serve"]
 

@@ -12,7 +12,7 @@ from typing import Any
 
 from app.cli import common
 from app.cli.common import UsageError
-from model.limits import check_duration
+from model.limits import TimeStep, check_duration
 from model.roads.profiles import RoadProfileError, load_profile_csv
 from model.scenario import PROFILE_ROAD, Scenario
 from model.timedomain.controllers import CONTROLLER_LABELS
@@ -66,7 +66,7 @@ def run_sim(args: argparse.Namespace) -> int:
     """Run ``emd-lab sim`` (raises :class:`UsageError` on bad input)."""
     scenario = scenario_from_args(args)
     try:
-        note = scenario.resolution_note
+        step = scenario.time_step()
         result = scenario.simulate()
         metrics = scenario.metrics(result)
         convergence = verify(scenario, result) if args.verify else None
@@ -79,15 +79,17 @@ def run_sim(args: argparse.Namespace) -> int:
             raise UsageError(f"--out {args.out!r}: {exc.strerror}") from None
     if args.json:
         summary: dict[str, Any] = metrics.as_dict()
-        if note is not None:
-            summary["resolution_note"] = note
+        summary["default_time_step_s"] = step.default_step_s
+        summary["time_step_reason"] = step.reason
+        if step.note is not None:
+            summary["resolution_note"] = step.note
         if convergence is not None:
             summary["convergence"] = convergence
             if result.integrator is not None:
                 summary["integrator"] = result.integrator.as_dict()
         print(json.dumps(summary, allow_nan=False))
     else:
-        print(_report(scenario, result, metrics, args.out, convergence, note))
+        print(_report(scenario, result, metrics, args.out, convergence, step))
     return 0
 
 
@@ -97,7 +99,7 @@ def _report(
     m: SimulationMetrics,
     out: str | None,
     convergence: dict[str, float] | None,
-    note: str | None = None,
+    step: TimeStep,
 ) -> str:
     speed = scenario.params.speed
     lines = [
@@ -106,7 +108,7 @@ def _report(
         f"  speed                 {speed:g} m/s ({speed * 3.6:g} km/h)",
         f"  duration, step        {m.duration_s:g} s, {result.time_step_s:g} s "
         f"(metrics after {m.settle_s:g} s)",
-        *([f"  step refined          {note}"] if note else []),
+        f"  step {'refined' if step.note else 'chosen '}          {step.reason}",
         f"  ride index RI         {m.ride_index_m_s2:.4g} m/s² (ISO 2631-1 W_k)",
         f"  max susp. travel MST  {m.max_suspension_travel_m * 1e3:.4g} mm",
         f"  max tyre defl. MTD    {m.max_tyre_deflection_m * 1e3:.4g} mm",

@@ -8,5 +8,5 @@ as tasks, progress, cancel), ``search.py`` (NSGA-II of pymoo over the same objec
 generation per round on the same engine), ``figures.py`` (the Pareto scatter plots, plain
 plotly.js dicts) and ``output.py`` (``designs``/``runs`` as CSV and Parquet, ``pareto.html``).
 ``emd-lab explore`` (:mod:`app.cli.explore`) and the dashboard's Explore tab
-(:mod:`app.dashboard.explore_tab`) drive them.
+(:mod:`app.dashboard.sidetabs.explore`) drive them.
 """

@@ -4,8 +4,10 @@ By default :class:`Engine` starts an embedded ``LocalCluster`` with one single-t
 process per core (``threads_per_worker=1, processes=True``, no diagnostics dashboard); with a
 scheduler address (``tcp://HOST:PORT``, or :data:`SCHEDULER_ENV` in the environment) it uses
 an existing cluster instead, giving up after :data:`CONNECT_TIMEOUT_S`. Every worker loads the
-compiled simulation loop once (``client.run(prepare_worker)``:
-:func:`model.timedomain.simulate.warm_up`);
+compiled simulation loop of the passive law at its start (``client.run(prepare_worker)``:
+:func:`model.timedomain.simulate.warm_up`; a failure to load it is reported then) and each
+other law's loop on its first run — loading all seven took ~5 s, which a study's start and a
+server's shutdown during it waited for;
 the embedded workers get a writable ``NUMBA_CACHE_DIR`` (:func:`worker_environment`).
 
 Memory: Dask's nanny starts its workers with ``MALLOC_TRIM_THRESHOLD_=65536``, which also pins
@@ -35,14 +37,14 @@ import uuid
 import weakref
 from collections.abc import Callable, Sequence
 from time import monotonic as time_monotonic
-from typing import Any
+from typing import Any, TypeVar
 
 from distributed import Client, LocalCluster, as_completed
 
 from app.explore.interrupts import InterruptCancels, children_ignore_sigint
 from app.explore.settings import SCHEDULER_ENV
-from model.studies.definition import Design, Study
-from model.studies.results import StudyResult, summarise
+from model.studies.definition import Design
+from model.studies.results import DesignSet, StudyResult, summarise
 from model.studies.runs import RunOutcome, RunSetup, RunSpec, plan_runs, road_batches, run_batch
 from model.timedomain.simulate import warm_up
 
@@ -76,8 +78,9 @@ MMAP_THRESHOLD_BYTES = 32 * 2**20
 TRIM_THRESHOLD_BYTES = 64 * 2**20
 _M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3  # glibc's mallopt parameters
 
-ProgressCallback = Callable[[int, int, Callable[[], StudyResult]], None]
+ProgressCallback = Callable[[int, int, Callable[[], StudyResult[Any]]], None]
 """``(runs done, runs in all, snapshot)``; ``snapshot()`` summarises the runs done so far."""
+D = TypeVar("D", bound=DesignSet)
 
 
 class EngineError(RuntimeError):
@@ -114,15 +117,15 @@ class _HeartbeatAtShutdown(logging.Filter):
 
 
 def prepare_worker(embedded: bool = False) -> bool:
-    """Run on every worker at start: tune its allocator, load the compiled loop; returns
-    whether the allocator was tuned.
+    """Run on every worker at start: tune its allocator, load the passive law's compiled loop
+    (the others load on their first run); returns whether the allocator was tuned.
 
     ``embedded``: a worker of this process's own cluster. Its scheduler lives in this process,
     so a heartbeat that finds the scheduler gone is this process closing the cluster (a
     heartbeat in flight during the close): distributed's traceback of it is dropped.
     """
     tuned = tune_malloc()
-    warm_up()
+    warm_up(("passive",))  # the other laws' loops load on their first run
     if embedded:
         logging.getLogger("distributed.worker").addFilter(_HeartbeatAtShutdown())
     return tuned
@@ -390,15 +393,16 @@ def close_all_engines(timeout_s: float = 8.0, refuse_new: bool = True) -> list[E
     return [e for e in list(_ENGINES) if e._client is not None or e._cluster is not None]
 
 
-def study_setup(study: Study) -> RunSetup:
+def study_setup(study: DesignSet) -> RunSetup:
     """What every run of ``study`` shares."""
     return RunSetup(study.duration_s)
 
 
 def run_study(
-    engine: Engine, study: Study, on_progress: ProgressCallback | None = None
-) -> StudyResult:
-    """Evaluate every sampled design of ``study`` on every road seed.
+    engine: Engine, study: D, on_progress: ProgressCallback | None = None
+) -> StudyResult[D]:
+    """Evaluate every design of ``study`` on every road seed: the sampled designs of a
+    :class:`~model.studies.definition.Study`, the entries of a strategy table.
 
     Raises
     ------
@@ -412,20 +416,20 @@ def run_study(
 
 def evaluate_designs(
     engine: Engine,
-    study: Study,
+    study: D,
     designs: Sequence[Design],
     runs: Sequence[RunSpec],
     outcomes: dict[int, RunOutcome],
     on_progress: ProgressCallback | None,
     total: int,
-) -> StudyResult:
+) -> StudyResult[D]:
     """Evaluate the runs of ``runs`` not in ``outcomes`` (which is updated) and summarise.
 
     ``total`` is the number of runs of the whole study, for the progress report.
     """
     todo = [r for r in runs if r.run not in outcomes]
 
-    def snapshot() -> StudyResult:
+    def snapshot() -> StudyResult[D]:
         return summarise(study, designs, runs, outcomes)
 
     def batch_done(batch: tuple[RunOutcome, ...]) -> None:

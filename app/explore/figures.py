@@ -19,7 +19,7 @@ import numpy as np
 
 from model.params import PARAM_UNITS
 from model.studies.objectives import OBJECTIVE_METRICS
-from model.studies.results import StudyResult, interval_note
+from model.studies.results import StudyResult
 from model.timedomain.controllers import CONTROLLER_LABELS
 
 __all__ = [
@@ -110,7 +110,7 @@ def pareto_matrix_spec(result: StudyResult) -> dict[str, Any]:
     layout = {
         "title": {
             "text": f"{study_title(result)}<br><sub>Pareto set (in colour) over: {goals}; "
-            f"{interval_note(result.study.n_seeds)}; {missing} design(s) without results "
+            f"{result.interval_note()}; {missing} design(s) without results "
             "(see designs.csv)</sub>"
         },
         "height": 300 + 220 * len(names),

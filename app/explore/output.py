@@ -1,13 +1,22 @@
-"""The files of a design study: ``designs`` and ``runs`` as CSV and Parquet, ``pareto.html``.
+"""The files of a study, one writer for every kind: its tables as CSV and Parquet, its figure
+as HTML (plotly.js embedded: the file opens offline), its definition as JSON.
 
-* ``designs.csv`` / ``designs.parquet`` — a row per design (by id):
-  :func:`model.studies.results.design_table`;
-* ``runs.csv`` / ``runs.parquet`` — a row per run (by id): :func:`model.studies.results.run_table`;
-* ``pareto.html`` — the scatter matrix of the objectives with the Pareto set highlighted
-  (plotly.js is embedded: the file opens offline);
-* ``study.json`` — the definition (the strategies and roads compared, duration, ranges, seeds,
-  objectives, the base parameters): with a row of ``runs.csv`` (its ``strategy``, ``road``,
-  ``seed`` and parameters) it is the ``emd-lab sim`` command of that run.
+:func:`write_output` writes a :class:`StudyOutput` — what a study's result is as files — into
+one directory. There are two:
+
+* :func:`study_output` (``emd-lab explore``): ``designs.csv``/``.parquet``, a row per design
+  (:func:`model.studies.results.design_table`); ``runs.csv``/``.parquet``, a row per run
+  (:func:`model.studies.results.run_table`); ``pareto.html``, the scatter matrix of the
+  objectives with the Pareto set highlighted; ``study.json``, the definition (the strategies
+  and roads compared, duration, ranges, seeds, objectives, the base parameters): with a row of
+  ``runs.csv`` (its ``strategy``, ``road``, ``seed`` and parameters) it is the ``emd-lab sim``
+  command of that run;
+* :func:`table_output` (``emd-lab strategies``): ``strategies.csv``/``.parquet``, a row per
+  entry (:func:`model.studies.strategy_table.entries_table`); ``runs.csv``/``.parquet``
+  (:func:`~model.studies.strategy_table.table_runs`, each row an ``emd-lab sim`` command with
+  the table's duration); ``strategies.html``, the comfort/road-holding plane
+  (:mod:`app.explore.strategy_figure`); ``strategies.json``
+  (:func:`~model.studies.strategy_table.table_document`).
 
 CSV cells: numbers in Python's shortest round-trip form (``repr``: read back, they are the same
 floats), ``true``/``false``, an empty cell where a value is missing (a design without results).
@@ -29,13 +38,20 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from app.explore.figures import pareto_matrix_spec
+from app.explore.strategy_figure import strategy_table_spec
+from model.studies.definition import Study
 from model.studies.objectives import objectives_text
-from model.studies.results import StudyResult, design_table, interval_note, run_table
+from model.studies.results import StudyResult, design_table, run_table
+from model.studies.strategy_table import TableResult, entries_table, table_document, table_runs
 
 __all__ = [
     "STUDY_FORMAT",
+    "StudyOutput",
     "StudyFiles",
     "study_document",
+    "study_output",
+    "table_output",
+    "write_output",
     "write_study",
     "write_table_csv",
     "write_table_parquet",
@@ -52,18 +68,45 @@ _SEARCHED = (
 
 
 @dataclass(frozen=True)
+class StudyOutput:
+    """A study's result as files: tables (file stem → ``{column: values}``, in order), a figure
+    (a plotly.js dict) and a JSON-able document, each under its file stem."""
+
+    tables: dict[str, dict[str, list[Any]]]
+    figure_stem: str
+    figure: dict[str, Any]
+    document_stem: str
+    document: dict[str, Any]
+
+
+@dataclass(frozen=True)
 class StudyFiles:
-    """Paths of the files :func:`write_study` wrote."""
+    """The files :func:`write_output` wrote: ``paths``, each table's CSV then Parquet, the
+    HTML, the JSON, in ``directory``."""
 
-    designs_csv: Path
-    designs_parquet: Path
-    runs_csv: Path
-    runs_parquet: Path
-    pareto_html: Path
-    study_json: Path
+    directory: Path
+    paths: tuple[Path, ...]
+
+    @property
+    def names(self) -> str:
+        """E.g. ``"designs.csv, designs.parquet, runs.csv, …, study.json"``."""
+        return ", ".join(p.name for p in self.paths)
+
+    def path(self, name: str) -> Path:
+        """The path of the file ``name`` (e.g. ``"pareto.html"``).
+
+        Raises
+        ------
+        KeyError
+            If no file of that name was written.
+        """
+        found = [p for p in self.paths if p.name == name]
+        if not found:
+            raise KeyError(f"no file {name!r} among {self.names}")
+        return found[0]
 
 
-def study_document(result: StudyResult, generations: int | None = None) -> dict[str, Any]:
+def study_document(result: StudyResult[Study], generations: int | None = None) -> dict[str, Any]:
     """The study's definition as a JSON-able dict (SI units)."""
     s = result.study
     return {
@@ -81,9 +124,33 @@ def study_document(result: StudyResult, generations: int | None = None) -> dict[
         "root_seed": s.root_seed,
         "road_seeds": list(s.road_seeds()),
         "objectives": objectives_text(s.objectives),
-        "interval": interval_note(s.n_seeds),
+        "interval": result.interval_note(),
         "base": s.base.as_dict(),
     }
+
+
+def study_output(result: StudyResult[Study], generations: int | None = None) -> StudyOutput:
+    """The files of a design study; ``generations`` (of a search) adds the ``generation``
+    column to the designs."""
+    designs = design_table(result, generations=generations is not None)
+    return StudyOutput(
+        tables={"designs": designs, "runs": run_table(result)},
+        figure_stem="pareto",
+        figure=pareto_matrix_spec(result),
+        document_stem="study",
+        document=study_document(result, generations),
+    )
+
+
+def table_output(result: TableResult) -> StudyOutput:
+    """The files of a strategy table."""
+    return StudyOutput(
+        tables={"strategies": entries_table(result), "runs": table_runs(result)},
+        figure_stem="strategies",
+        figure=strategy_table_spec(result),
+        document_stem="strategies",
+        document=table_document(result),
+    )
 
 
 def csv_cell(value: Any) -> str:
@@ -112,11 +179,8 @@ def write_table_parquet(path: Path, table: dict[str, list[Any]]) -> None:
     pq.write_table(pa.table(table), path)
 
 
-def write_study(
-    out_dir: str | os.PathLike[str], result: StudyResult, generations: int | None = None
-) -> StudyFiles:
-    """Write every file of ``result`` into ``out_dir`` (created if needed); ``generations``
-    (of a search) adds the ``generation`` column to the designs.
+def write_output(out_dir: str | os.PathLike[str], output: StudyOutput) -> StudyFiles:
+    """Write every file of ``output`` into ``out_dir`` (created if needed).
 
     Raises
     ------
@@ -125,22 +189,21 @@ def write_study(
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    files = StudyFiles(
-        designs_csv=out / "designs.csv",
-        designs_parquet=out / "designs.parquet",
-        runs_csv=out / "runs.csv",
-        runs_parquet=out / "runs.parquet",
-        pareto_html=out / "pareto.html",
-        study_json=out / "study.json",
-    )
-    designs = design_table(result, generations=generations is not None)
-    runs = run_table(result)
-    write_table_csv(files.designs_csv, designs)
-    write_table_parquet(files.designs_parquet, designs)
-    write_table_csv(files.runs_csv, runs)
-    write_table_parquet(files.runs_parquet, runs)
-    figure = go.Figure(pareto_matrix_spec(result))
-    figure.write_html(files.pareto_html, include_plotlyjs=True, full_html=True)
-    document = json.dumps(study_document(result, generations), indent=2, allow_nan=False)
-    files.study_json.write_text(document + "\n", encoding="utf-8")
-    return files
+    paths: list[Path] = []
+    for stem, table in output.tables.items():
+        paths += [out / f"{stem}.csv", out / f"{stem}.parquet"]
+        write_table_csv(paths[-2], table)
+        write_table_parquet(paths[-1], table)
+    paths.append(out / f"{output.figure_stem}.html")
+    go.Figure(output.figure).write_html(paths[-1], include_plotlyjs=True, full_html=True)
+    paths.append(out / f"{output.document_stem}.json")
+    document = json.dumps(output.document, indent=2, allow_nan=False)
+    paths[-1].write_text(document + "\n", encoding="utf-8")
+    return StudyFiles(out, tuple(paths))
+
+
+def write_study(
+    out_dir: str | os.PathLike[str], result: StudyResult[Study], generations: int | None = None
+) -> StudyFiles:
+    """Write the files of a design study (:func:`study_output`) into ``out_dir``."""
+    return write_output(out_dir, study_output(result, generations))

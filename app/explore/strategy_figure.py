@@ -33,9 +33,9 @@ _SYMBOLS = (
 
 def _points(result: TableResult, rows: tuple[int, ...]) -> dict[str, list[float]]:
     """x, y and energy of ``rows`` with their interval half-widths, in display units."""
-    ri, ri_lo, ri_hi = (v[list(rows)] for v in result.metric(COMFORT_KEY))
-    td, td_lo, td_hi = (v[list(rows)] * _MM for v in result.metric(ROAD_HOLDING_KEY))
-    energy = result.metric(ENERGY_KEY)[0][list(rows)]
+    ri, ri_lo, ri_hi = (v[list(rows)] for v in result.interval(COMFORT_KEY))
+    td, td_lo, td_hi = (v[list(rows)] * _MM for v in result.interval(ROAD_HOLDING_KEY))
+    energy = result.interval(ENERGY_KEY)[0][list(rows)]
     return {
         "x": td.tolist(),
         "x_plus": (td_hi - td).tolist(),
@@ -52,23 +52,23 @@ def _bars(plus: list[float], minus: list[float]) -> dict[str, Any]:
 
 
 def _hover(result: TableResult, k: int) -> str:
-    entry = result.entries[k]
+    entry = result.study.entries()[k]
     parts = [f"{entry.name}; {result.interval_note()}:"]
     for key, unit, scale in (
         (COMFORT_KEY, "m/s²", 1.0),
         (ROAD_HOLDING_KEY, "mm", _MM),
         (ENERGY_KEY, "J", 1.0),
     ):
-        mean, lo, hi = (float(v[k]) * scale for v in result.metric(key))
+        mean, lo, hi = (float(v[k]) * scale for v in result.interval(key))
         parts.append(f"{key} {mean:.4g} [{lo:.4g}, {hi:.4g}] {unit}")
     command = " ".join(entry.sim_args())
     return f"{entry.label}<br>" + "<br>".join(parts) + f"<br>emd-lab sim {command}"
 
 
 def _curve_trace(result: TableResult) -> dict[str, Any]:
-    rows = tuple(k for k in result.rows(PASSIVE_CURVE) if not result.reasons[k])
+    rows = tuple(k for k in result.study.rows(PASSIVE_CURVE) if not result.reasons[k])
     p = _points(result, rows)
-    r_ohm = [result.entries[k].params.R for k in result.rows(PASSIVE_CURVE)]
+    r_ohm = [result.study.entries()[k].params.R for k in result.study.rows(PASSIVE_CURVE)]
     return {
         "type": "scatter",
         "mode": "lines+markers",
@@ -82,16 +82,16 @@ def _curve_trace(result: TableResult) -> dict[str, Any]:
         "hovertemplate": "%{text}<extra></extra>",
         "line": {"color": "#555555", "width": 1.5},
         "marker": {"color": p["energy"], "coloraxis": "coloraxis", "size": 7},
-        "meta": {"entries": [result.entries[k].name for k in rows]},
+        "meta": {"entries": [result.study.entries()[k].name for k in rows]},
     }
 
 
 def _strategy_traces(result: TableResult, animated: int | None) -> list[dict[str, Any]]:
     traces = []
-    for n, k in enumerate(result.rows(STRATEGY)):
+    for n, k in enumerate(result.study.rows(STRATEGY)):
         if result.reasons[k]:
             continue
-        entry = result.entries[k]
+        entry = result.study.entries()[k]
         p = _points(result, (k,))
         now = " — animated" if k == animated else ""
         traces.append(
@@ -124,7 +124,7 @@ def _animated_trace(result: TableResult, k: int) -> dict[str, Any]:
     return {
         "type": "scatter",
         "mode": "markers",
-        "name": f"animated: simulation of {result.entries[k].label}",
+        "name": f"animated: simulation of {result.study.entries()[k].label}",
         "x": p["x"],
         "y": p["y"],
         "hoverinfo": "skip",
@@ -134,17 +134,18 @@ def _animated_trace(result: TableResult, k: int) -> dict[str, Any]:
             "color": "#d62728",
             "line": {"color": "#d62728", "width": 3},
         },
-        "meta": {"entries": [result.entries[k].name], "animated": True},
+        "meta": {"entries": [result.study.entries()[k].name], "animated": True},
     }
 
 
 def strategy_table_spec(result: TableResult, animated: int | None = None) -> dict[str, Any]:
     """The comfort/road-holding plane of ``result`` (see the module docstring); ``animated``
     is the row of the entry the dashboard animates (marked), None for none."""
-    t = result.table
-    energy = result.metric(ENERGY_KEY)[0]
+    t = result.study
+    energy = result.interval(ENERGY_KEY)[0]
     finite = energy[np.isfinite(energy)]
-    missing = [f"{e.name} ({r})" for e, r in zip(result.entries, result.reasons, strict=True) if r]
+    entries = t.entries()
+    missing = [f"{e.name} ({r})" for e, r in zip(entries, result.reasons, strict=True) if r]
     note = f"; no results: {', '.join(missing)}" if missing else ""
     title = (
         f"Strategy table — simulations on road {t.road} at {t.base.speed * 3.6:.4g} km/h, "
@@ -167,7 +168,7 @@ def strategy_table_spec(result: TableResult, animated: int | None = None) -> dic
         "width": 1100,
         "paper_bgcolor": "white",
         "plot_bgcolor": "white",
-        "meta": {"kind": "strategy-table", "entries": [e.name for e in result.entries]},
+        "meta": {"kind": "strategy-table", "entries": [e.name for e in entries]},
     }
     data = [_curve_trace(result), *_strategy_traces(result, animated)]
     if animated is not None and not result.reasons[animated]:

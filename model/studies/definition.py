@@ -19,10 +19,12 @@ coordinate. The Pareto set is one set over every design of every category.
 
 Validation (:mod:`model.studies.inputs`): a range must be non-empty and inside the
 parameter's allowed range (its end points are checked by :class:`SuspensionParams` with the
-other parameters at the base values). For R_min, R_max and R_c varied together
-(R_min < R_c < R_max) an end point need only be valid with the other two at some corner of
-their ranges: a sampled combination that breaks the rule is then an invalid design that
-carries the reason (never silently dropped). A study above the size limits of
+other parameters at the base values, and by every strategy of the study for the ranges that tie
+the parameters it reads: R_min < R_max, and R_min < R_c < R_max for the skyhook laws only —
+a study over R_min with the hybrid and ADD laws ignores R_c). For R_min, R_max and R_c varied
+together an end point need only be valid with the other two at some corner of their ranges:
+a sampled combination that breaks the rule is then an invalid design that carries the reason
+(never silently dropped). A study above the size limits of
 :mod:`model.studies.size` is refused.
 """
 
@@ -43,6 +45,7 @@ from model.scenario import (
     Scenario,
     ScenarioError,
 )
+from model.studies import intervals
 from model.studies.inputs import (
     DEFAULT_ROAD,
     DEFAULT_STRATEGY,
@@ -59,7 +62,7 @@ from model.studies.inputs import (
 from model.studies.objectives import DEFAULT_OBJECTIVES, Objective
 from model.studies.sampling import points_of, road_seeds, unit_points
 from model.studies.size import StudySize
-from model.timedomain.controllers import IGNORED_PARAMS
+from model.timedomain.controllers import IGNORED_PARAMS, check_law_params
 
 __all__ = ["Design", "Study", "check_duration"]
 
@@ -102,10 +105,16 @@ class Design:
         return self.params is not None
 
 
-def _invalid(base: SuspensionParams, changes: dict[str, float]) -> str | None:
-    """Why ``base`` with ``changes`` is not a valid parameter set (None if it is)."""
+def _invalid(
+    base: SuspensionParams, changes: dict[str, float], strategies: tuple[str, ...]
+) -> str | None:
+    """Why ``base`` with ``changes`` is not a valid parameter set for every law of
+    ``strategies`` (None if it is): each law is held to the ranges of what it reads only
+    (:func:`~model.timedomain.controllers.check_law_params`)."""
     try:
-        base.replace(**changes)
+        params = base.replace(**changes)
+        for strategy in strategies:
+            check_law_params(strategy, params)
     except ValueError as exc:
         return str(exc)
     return None
@@ -234,9 +243,13 @@ class Study:
             partners = sorted((_COUPLED - {r.name}) & set(by_name)) if r.name in _COUPLED else []
             corners = list(itertools.product(*[(by_name[p].lo, by_name[p].hi) for p in partners]))
             for value in (r.lo, r.hi):
-                error = _invalid(self.base, {r.name: value})
+                error = _invalid(self.base, {r.name: value}, self.strategies)
                 if error is None or any(
-                    _invalid(self.base, {r.name: value, **dict(zip(partners, c, strict=True))})
+                    _invalid(
+                        self.base,
+                        {r.name: value, **dict(zip(partners, c, strict=True))},
+                        self.strategies,
+                    )
                     is None
                     for c in corners  # [()] without partners: the check above again
                 ):
@@ -274,6 +287,10 @@ class Study:
         """The study's road seeds (:func:`~model.studies.sampling.road_seeds` of
         ``root_seed``, ``n_seeds``)."""
         return road_seeds(self.root_seed, self.n_seeds)
+
+    def interval_note(self) -> str:
+        """What the intervals of its results are (:func:`model.studies.intervals.interval_note`)."""
+        return intervals.interval_note(self.n_seeds)
 
     def unit_points(self) -> NDArray[np.float64]:
         """The sampler's points of the unit cube of the ranges, one row per point."""
@@ -322,11 +339,13 @@ class Study:
         for i, (strategy, road) in enumerate(labels):
             values = tuple(float(col[i]) for col in columns)
             changes = dict(zip(self.names, values, strict=True))
+            params: SuspensionParams | None = None
             try:
-                params: SuspensionParams | None = self.base.replace(**changes)
-                reason = ""
+                candidate = self.base.replace(**changes)
+                check_law_params(strategy, candidate)
+                params, reason = candidate, ""
             except ValueError as exc:
-                params, reason = None, str(exc)
+                reason = str(exc)
             out.append(Design(first_index + i, strategy, road, values, params, reason, generation))
         return tuple(out)
 

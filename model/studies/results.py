@@ -1,13 +1,15 @@
-"""Results of a design study: per design the mean and 95 % interval over the road seeds, the
-Pareto set over the study's objectives, and the two tables (designs, runs) of its files.
+"""The results of a study, whatever its designs: per design the mean and 95 % interval over the
+road seeds (:mod:`model.studies.intervals`), the Pareto set over its objectives, and the tables
+of its files.
 
-Interval: the two-sided 95 % Student-t interval of the mean over the N seeds,
-mean ± t(0.975, N − 1) · s / √N with s the sample standard deviation. With one seed there is
-no interval: lo = hi = mean (:func:`interval_note` says so). A design is *complete* when every
-one of its runs has finished; it has results when every run succeeded. The Pareto set
-(:func:`model.studies.pareto.pareto_mask`) is taken over the per-design means of the objectives,
-among
-the designs with results; invalid, failed and unfinished designs are never in it.
+One core for every study: a design study (:class:`~model.studies.definition.Study`, sampled or
+searched designs) and the strategy table (:class:`~model.studies.strategy_table.StrategyTable`,
+a study over a fixed set of designs) are both a :class:`DesignSet` — designs, each run on the
+same road seeds for the same duration — and :func:`summarise` gives either a
+:class:`StudyResult`. A design is *complete* when every one of its runs has finished; it has
+results when every run succeeded. The Pareto set (:func:`model.studies.pareto.pareto_mask`) is
+taken over the per-design means of the objectives, among the designs with results; invalid,
+failed and unfinished designs are never in it, and a set without objectives has none.
 
 Tables are plain ``{column: list}`` dicts in a fixed order (designs by id, runs by id), so the
 files they are written to do not depend on the order the runs finished in.
@@ -19,67 +21,73 @@ import dataclasses
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Generic, Protocol, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy import stats
 
 from model.params import SuspensionParams
 from model.studies.definition import Design, Study
+from model.studies.intervals import t_interval
+from model.studies.objectives import Objective
 from model.studies.pareto import pareto_mask
 from model.studies.runs import RunOutcome, RunSpec
 from model.timedomain.metrics import METRIC_KEYS
 
 __all__ = [
-    "INTERVAL_LEVEL",
     "PENDING",
+    "DesignSet",
     "StudyResult",
-    "t_interval",
-    "interval_note",
     "summarise",
     "seed_summary",
+    "json_number",
+    "metric_columns",
     "design_table",
     "run_table",
     "runs_table",
 ]
 
-INTERVAL_LEVEL = 0.95
 PENDING = "pending: not every run has finished"
 """The reason shown for a design whose runs are not all done."""
 
 
-def t_interval(samples: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
-    """Mean and 95 % t-interval over axis 0 of ``samples`` (rows = seeds).
+class DesignSet(Protocol):
+    """What a result summarises: designs run on the same road seeds (a study, a table)."""
 
-    Returns
-    -------
-    mean, lo, hi : ndarray
-        One entry per column; lo = hi = mean when there is one row.
-    """
-    x = np.asarray(samples, dtype=float)
-    n = x.shape[0]
-    mean = np.mean(x, axis=0)
-    if n < 2:
-        return mean, mean.copy(), mean.copy()
-    half = stats.t.ppf(0.5 + INTERVAL_LEVEL / 2.0, n - 1) * np.std(x, axis=0, ddof=1) / math.sqrt(n)
-    return mean, mean - half, mean + half
+    @property
+    def n_seeds(self) -> int:
+        """Road seeds every design runs on."""
+
+    @property
+    def duration_s(self) -> float:
+        """Simulated time of every run [s]."""
+
+    @property
+    def objectives(self) -> tuple[Objective, ...]:
+        """What the Pareto set is taken over (none: no Pareto set)."""
+
+    def road_seeds(self) -> tuple[int, ...]:
+        """The road seeds, in order."""
+
+    def designs(self) -> tuple[Design, ...]:
+        """Every design, ids 0, 1, …"""
+
+    def interval_note(self) -> str:
+        """What the intervals are."""
 
 
-def interval_note(n_seeds: int) -> str:
-    """What the ``_lo``/``_hi`` columns are, for ``n_seeds`` road seeds."""
-    if n_seeds < 2:
-        return "one road seed: no interval, lo = hi = mean"
-    return f"95 % Student-t interval of the mean over {n_seeds} road seeds"
+S = TypeVar("S", bound=DesignSet, covariant=True)
+D = TypeVar("D", bound=DesignSet)
 
 
 @dataclass(frozen=True)
-class StudyResult:
+class StudyResult(Generic[S]):
     """Everything a study computed (SI units).
 
     Attributes
     ----------
-    study : Study
+    study : DesignSet
+        What was run: a :class:`~model.studies.definition.Study` or a strategy table.
     designs : tuple of Design
         Every design, by id (invalid ones included).
     runs : tuple of RunSpec
@@ -96,7 +104,7 @@ class StudyResult:
         Membership of the Pareto set over the study's objectives.
     """
 
-    study: Study
+    study: S
     designs: tuple[Design, ...]
     runs: tuple[RunSpec, ...]
     outcomes: tuple[RunOutcome | None, ...]
@@ -130,6 +138,15 @@ class StudyResult:
         """Per-design mean of metric ``key`` (NaN without results)."""
         return self.mean[:, METRIC_KEYS.index(key)]
 
+    def interval(self, key: str) -> tuple[NDArray[np.float64], ...]:
+        """Per design: mean, lo and hi of metric ``key`` (NaN without results)."""
+        m = METRIC_KEYS.index(key)
+        return self.mean[:, m], self.lo[:, m], self.hi[:, m]
+
+    def interval_note(self) -> str:
+        """What the intervals are (the study's words)."""
+        return self.study.interval_note()
+
     def objective_values(self) -> NDArray[np.float64]:
         """Per-design means of the objectives, one column each (NaN without results)."""
         columns = [self.metric(o.key) for o in self.study.objectives]
@@ -137,11 +154,11 @@ class StudyResult:
 
 
 def summarise(
-    study: Study,
+    study: D,
     designs: Sequence[Design],
     runs: Sequence[RunSpec],
     outcomes: Mapping[int, RunOutcome],
-) -> StudyResult:
+) -> StudyResult[D]:
     """Aggregate the outcomes so far (by run id) into a :class:`StudyResult`.
 
     ``runs`` must hold each valid design's runs on every one of the study's seeds.
@@ -164,6 +181,8 @@ def summarise(
         reasons=reasons,
         pareto=np.zeros(len(designs), dtype=bool),
     )
+    if not study.objectives:
+        return result
     flags = [o.maximise for o in study.objectives]
     return dataclasses.replace(result, pareto=pareto_mask(result.objective_values(), flags))
 
@@ -210,14 +229,27 @@ def _run_reason(specs: Sequence[RunSpec], outcomes: Mapping[int, RunOutcome], n_
     return ""
 
 
-def _number(value: float) -> float | None:
+def json_number(value: float) -> float | None:
+    """``value`` as a float, None where it is not finite (a missing number in a file)."""
     return float(value) if math.isfinite(value) else None
 
 
-def design_table(result: StudyResult, generations: bool = False) -> dict[str, list[Any]]:
+def metric_columns(result: StudyResult[DesignSet]) -> dict[str, list[Any]]:
+    """``valid``, ``reason`` and ``<key>_mean``/``_lo``/``_hi`` of every metric key, a row per
+    design (None where a design has no results): the columns every study's table ends with."""
+    table: dict[str, list[Any]] = {
+        "valid": [not r for r in result.reasons],
+        "reason": list(result.reasons),
+    }
+    for m, key in enumerate(METRIC_KEYS):
+        for suffix, values in (("mean", result.mean), ("lo", result.lo), ("hi", result.hi)):
+            table[f"{key}_{suffix}"] = [json_number(v) for v in values[:, m]]
+    return table
+
+
+def design_table(result: StudyResult[Study], generations: bool = False) -> dict[str, list[Any]]:
     """The designs table: ``design``, [``generation``], ``strategy``, ``road``, each varied
-    parameter, ``valid``, ``reason``, ``<key>_mean``/``_lo``/``_hi`` for every metric key,
-    ``pareto``.
+    parameter, then :func:`metric_columns`, then ``pareto``.
 
     Missing numbers (no results) are None.
     """
@@ -228,16 +260,12 @@ def design_table(result: StudyResult, generations: bool = False) -> dict[str, li
     table["road"] = [d.road for d in result.designs]
     for j, name in enumerate(result.study.names):
         table[name] = [d.values[j] for d in result.designs]
-    table["valid"] = [not r for r in result.reasons]
-    table["reason"] = list(result.reasons)
-    for m, key in enumerate(METRIC_KEYS):
-        for suffix, values in (("mean", result.mean), ("lo", result.lo), ("hi", result.hi)):
-            table[f"{key}_{suffix}"] = [_number(v) for v in values[:, m]]
+    table.update(metric_columns(result))
     table["pareto"] = [bool(p) for p in result.pareto]
     return table
 
 
-def run_table(result: StudyResult) -> dict[str, list[Any]]:
+def run_table(result: StudyResult[Study]) -> dict[str, list[Any]]:
     """The runs table (finished runs, by id): ``design``, ``strategy``, ``road``, ``seed``, every
     parameter of :class:`SuspensionParams`, ``error``, then the metrics by their ``emd-lab sim``
     keys: with the duration, each row is an ``emd-lab sim`` command."""

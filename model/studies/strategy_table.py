@@ -14,9 +14,13 @@ the table's base parameters):
   over :data:`PASSIVE_CURVE_R_OHM` (the dashboard's R slider), the envelope a semi-active law
   must beat in the comfort/road-holding plane.
 
-Every entry runs on the same road seeds (:func:`~model.studies.sampling.road_seeds` of the root
-seed, as studies derive them: common random numbers), and reports per metric the mean and the
-95 % Student-t interval over the seeds (:func:`model.studies.results.t_interval`). The ISO
+The table is a study over these fixed designs: each entry is a
+:class:`~model.studies.definition.Design` (:class:`TableEntry`, with its name and settings), the
+entries run on the same road seeds (:func:`~model.studies.sampling.road_seeds` of the root
+seed, as studies derive them: common random numbers), and :func:`model.studies.results.summarise`
+gives its :class:`~model.studies.results.StudyResult` — per metric the mean and the 95 %
+Student-t interval over the seeds (:func:`model.studies.intervals.t_interval`), as for any
+study; the table has no objectives, hence no Pareto set. The ISO
 synthesis keeps the amplitudes fixed and draws only phases: the intervals are over road
 realisations of exactly that spectrum. The model is homogeneous in road amplitude, so the
 ranking of the entries is the same on every ISO class (docs/model.md §3).
@@ -24,7 +28,7 @@ ranking of the entries is the same on every ISO class (docs/model.md §3).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -33,7 +37,7 @@ from numpy.typing import NDArray
 
 from model.params import SuspensionParams
 from model.scenario import Scenario, ScenarioError
-from model.studies.definition import check_duration
+from model.studies.definition import Design, check_duration
 from model.studies.inputs import (
     DEFAULT_PASSIVE_POINTS,
     DEFAULT_TABLE_DURATION_S,
@@ -48,8 +52,10 @@ from model.studies.inputs import (
     check_count,
     synthesised_road,
 )
-from model.studies.results import INTERVAL_LEVEL, runs_table, seed_summary
-from model.studies.runs import RunOutcome, RunSpec
+from model.studies.intervals import interval_note
+from model.studies.objectives import Objective
+from model.studies.results import StudyResult, json_number, metric_columns, runs_table
+from model.studies.runs import RunSpec, plan_runs
 from model.studies.sampling import road_seeds
 from model.studies.size import StudySize
 from model.timedomain.controllers import CONTROLLER_LABELS, CONTROLLER_NAMES, PAPER_LAWS
@@ -64,7 +70,6 @@ __all__ = [
     "TableResult",
     "TABLE_FORMAT",
     "JSON_NAMES",
-    "summarise_table",
     "entries_table",
     "table_runs",
     "table_document",
@@ -75,32 +80,37 @@ STRATEGY = "strategy"
 PASSIVE_CURVE = "passive-curve"
 
 
-@dataclass(frozen=True)
-class TableEntry:
-    """One entry of the table: a law with its settings.
+@dataclass(frozen=True, kw_only=True)
+class TableEntry(Design):
+    """One entry of the table: a design of the table's study, a law with its settings.
 
     Attributes
     ----------
     index : int
         Entry id (row of ``strategies.csv``; the ``design`` of its runs).
+    strategy : str
+        The law (``emd-lab sim --controller``; also :attr:`controller`).
+    road : str
+        The table's road.
+    params : SuspensionParams
+        Every parameter of the entry.
     name : str
         ``"passive"``, ``"hybrid:alpha=0.2"``, ``"skyhook"``, ``"passive:R=0.5"``, …
     kind : str
         :data:`STRATEGY` or :data:`PASSIVE_CURVE`.
-    controller : str
-        The law (``emd-lab sim --controller``).
     settings : tuple of (str, float)
         The parameters set over the base (``emd-lab sim --set NAME=VALUE``) [SI].
-    params : SuspensionParams
-        Every parameter of the entry.
     """
 
-    index: int
+    params: SuspensionParams  # never None: every entry is valid with the table's base
     name: str
     kind: str
-    controller: str
     settings: tuple[tuple[str, float], ...]
-    params: SuspensionParams
+
+    @property
+    def controller(self) -> str:
+        """The law (``emd-lab sim --controller``)."""
+        return self.strategy
 
     @property
     def label(self) -> str:
@@ -144,7 +154,8 @@ def _entry_specs(points: int) -> list[_EntrySpec]:
 
 @dataclass(frozen=True)
 class StrategyTable:
-    """The definition of a strategy table (SI units).
+    """The definition of a strategy table (SI units): a study over the fixed designs of
+    :meth:`entries`.
 
     Attributes
     ----------
@@ -175,6 +186,7 @@ class StrategyTable:
     n_seeds: int = 10
     root_seed: int = 0
     passive_points: int = DEFAULT_PASSIVE_POINTS
+    _entries: tuple[TableEntry, ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.base, SuspensionParams):
@@ -186,33 +198,53 @@ class StrategyTable:
         check_count(self.passive_points, "passive points", MIN_PASSIVE_POINTS, MAX_PASSIVE_POINTS)
         if self.size().refusal:
             raise StudyError(self.size().refusal)
-        for entry in self.entries():  # every law and setting valid with this base
+        object.__setattr__(self, "_entries", self._make_entries())
+        for entry in self._entries:  # every law and setting valid with this base
             try:
                 Scenario(entry.params, entry.controller, self.road, 0, self.duration_s)
             except ScenarioError as exc:
                 raise StudyError(f"entry {entry.name}: {exc}") from None
 
-    def entries(self) -> tuple[TableEntry, ...]:
-        """Every entry, in table order (see the module docstring).
-
-        Raises
-        ------
-        StudyError
-            If a setting is not valid with the base parameters (e.g. R_c outside R_min … R_max
-            is refused by the laws that use it).
-        """
+    def _make_entries(self) -> tuple[TableEntry, ...]:
         out = []
         for k, (name, kind, controller, settings) in enumerate(_entry_specs(self.passive_points)):
             try:
                 params = self.base.replace(**dict(settings))
-            except ValueError as exc:
+            except ValueError as exc:  # e.g. R_c outside R_min … R_max for the laws using it
                 raise StudyError(f"entry {name}: {exc}") from None
-            out.append(TableEntry(k, name, kind, controller, settings, params))
+            out.append(
+                TableEntry(index=k, strategy=controller, road=self.road, values=(), params=params,
+                           name=name, kind=kind, settings=settings)
+            )  # fmt: skip
         return tuple(out)
+
+    def entries(self) -> tuple[TableEntry, ...]:
+        """Every entry, in table order (see the module docstring)."""
+        return self._entries
+
+    def designs(self) -> tuple[Design, ...]:
+        """The table's designs: its entries."""
+        return self._entries
+
+    def rows(self, kind: str) -> tuple[int, ...]:
+        """Rows of the entries of ``kind`` (:data:`STRATEGY` or :data:`PASSIVE_CURVE`)."""
+        return tuple(k for k, e in enumerate(self._entries) if e.kind == kind)
+
+    @property
+    def objectives(self) -> tuple[Objective, ...]:
+        """None: the table has no Pareto set (its picture shows the plane)."""
+        return ()
 
     def road_seeds(self) -> tuple[int, ...]:
         """The road seeds every entry runs on."""
         return road_seeds(self.root_seed, self.n_seeds)
+
+    def interval_note(self) -> str:
+        """What the intervals are."""
+        return (
+            f"{interval_note(self.n_seeds)} (realisations of one road spectrum: random phases, "
+            "fixed amplitudes)"
+        )
 
     def size(self) -> StudySize:
         """Entries × seeds × duration."""
@@ -221,105 +253,22 @@ class StrategyTable:
 
     def runs(self) -> tuple[RunSpec, ...]:
         """Every entry on every road seed, entry by entry (the order of ``runs.csv``)."""
-        seeds = self.road_seeds()
-        return tuple(
-            RunSpec(e.index * len(seeds) + j, e.index, s, e.params, e.controller, self.road)
-            for e in self.entries()
-            for j, s in enumerate(seeds)
-        )
+        return plan_runs(self._entries, self.road_seeds())
 
 
-@dataclass(frozen=True)
-class TableResult:
-    """What a strategy table computed (SI units).
-
-    Attributes
-    ----------
-    table : StrategyTable
-    entries : tuple of TableEntry
-    runs : tuple of RunSpec
-        By run id.
-    outcomes : tuple of (RunOutcome or None)
-        By run id; None for a run not finished yet.
-    mean, lo, hi : ndarray, shape (n_entries, n_metrics)
-        Per entry and metric (:data:`METRIC_KEYS` order): mean and 95 % t-interval over the
-        seeds; NaN for an entry without results.
-    reasons : tuple of str
-        Per entry, why it has no results ("" when it has).
-    """
-
-    table: StrategyTable
-    entries: tuple[TableEntry, ...]
-    runs: tuple[RunSpec, ...]
-    outcomes: tuple[RunOutcome | None, ...]
-    mean: NDArray[np.float64]
-    lo: NDArray[np.float64]
-    hi: NDArray[np.float64]
-    reasons: tuple[str, ...]
-
-    @property
-    def n_done(self) -> int:
-        """Runs finished so far."""
-        return sum(o is not None for o in self.outcomes)
-
-    @property
-    def complete(self) -> bool:
-        """True when every run has finished."""
-        return self.n_done == len(self.runs)
-
-    def rows(self, kind: str) -> tuple[int, ...]:
-        """Rows of the entries of ``kind`` (:data:`STRATEGY` or :data:`PASSIVE_CURVE`)."""
-        return tuple(k for k, e in enumerate(self.entries) if e.kind == kind)
-
-    def metric(self, key: str) -> tuple[NDArray[np.float64], ...]:
-        """Per entry: mean, lo and hi of metric ``key`` (NaN without results)."""
-        m = METRIC_KEYS.index(key)
-        return self.mean[:, m], self.lo[:, m], self.hi[:, m]
-
-    def interval_note(self) -> str:
-        """What the intervals are."""
-        return (
-            f"{INTERVAL_LEVEL * 100:g} % Student-t interval of the mean over "
-            f"{self.table.n_seeds} road seeds (realisations of one road spectrum: random "
-            "phases, fixed amplitudes)"
-        )
-
-
-def summarise_table(
-    table: StrategyTable, runs: Sequence[RunSpec], outcomes: Mapping[int, RunOutcome]
-) -> TableResult:
-    """Aggregate the outcomes so far (by run id) into a :class:`TableResult`."""
-    entries = table.entries()
-    groups: list[list[RunSpec]] = [[] for _ in entries]
-    for spec in runs:
-        groups[spec.design].append(spec)
-    mean, lo, hi, reasons = seed_summary(groups, [""] * len(entries), outcomes, table.n_seeds)
-    return TableResult(
-        table=table,
-        entries=entries,
-        runs=tuple(runs),
-        outcomes=tuple(outcomes.get(s.run) for s in runs),
-        mean=mean,
-        lo=lo,
-        hi=hi,
-        reasons=reasons,
-    )
-
+TableResult = StudyResult[StrategyTable]
+"""What a strategy table computed: the result of a study over its entries."""
 
 JSON_NAMES: dict[str, str] = {"ride_index_m_s2": "ri_m_s2"}
 """Metric key → its name in the table's JSON, where it differs (every other key as it is)."""
 
 
-def _number(value: float) -> float | None:
-    return float(value) if np.isfinite(value) else None
-
-
 def entries_table(result: TableResult) -> dict[str, list[Any]]:
     """The table (``strategies.csv``): a row per entry with ``entry``, ``name``, ``kind``,
     ``controller``, ``label``, ``in_paper``, ``settings`` (the ``--set`` items), ``R_ohm``
-    (passive entries), ``valid``, ``reason`` and ``<key>_mean``/``_lo``/``_hi`` of every
-    metric (None without results)."""
-    entries = result.entries
+    (passive entries), then :func:`~model.studies.results.metric_columns` (``valid``,
+    ``reason``, ``<key>_mean``/``_lo``/``_hi`` of every metric; None without results)."""
+    entries = result.study.entries()
     table: dict[str, list[Any]] = {
         "entry": [e.index for e in entries],
         "name": [e.name for e in entries],
@@ -329,19 +278,15 @@ def entries_table(result: TableResult) -> dict[str, list[Any]]:
         "in_paper": [e.in_paper for e in entries],
         "settings": [" ".join(f"{k}={v!r}" for k, v in e.settings) for e in entries],
         "R_ohm": [e.params.R if e.controller == "passive" else None for e in entries],
-        "valid": [not r for r in result.reasons],
-        "reason": list(result.reasons),
     }
-    for m, key in enumerate(METRIC_KEYS):
-        for suffix, values in (("mean", result.mean), ("lo", result.lo), ("hi", result.hi)):
-            table[f"{key}_{suffix}"] = [_number(v) for v in values[:, m]]
+    table.update(metric_columns(result))
     return table
 
 
 def table_runs(result: TableResult) -> dict[str, list[Any]]:
     """The runs (``runs.csv``): a row per finished run with ``entry``, ``name``, then the
     columns of :func:`model.studies.results.runs_table` (an ``emd-lab sim`` command each)."""
-    names = [e.name for e in result.entries]
+    names = [e.name for e in result.study.entries()]
     first: dict[str, Callable[[RunSpec], Any]] = {
         "entry": lambda s: s.design,
         "name": lambda s: names[s.design],
@@ -350,7 +295,7 @@ def table_runs(result: TableResult) -> dict[str, list[Any]]:
 
 
 def _entry_document(result: TableResult, k: int) -> dict[str, Any]:
-    entry = result.entries[k]
+    entry = result.study.entries()[k]
     out: dict[str, Any] = {
         "name": entry.name,
         "label": entry.label,
@@ -363,7 +308,7 @@ def _entry_document(result: TableResult, k: int) -> dict[str, Any]:
     if entry.kind == PASSIVE_CURVE:
         out["R_ohm"] = entry.params.R
     for m, key in enumerate(METRIC_KEYS):
-        mean, lo, hi = (_number(x[k, m]) for x in (result.mean, result.lo, result.hi))
+        mean, lo, hi = (json_number(x[k, m]) for x in (result.mean, result.lo, result.hi))
         ci = None if lo is None or hi is None else [lo, hi]
         out[JSON_NAMES.get(key, key)] = {"mean": mean, "ci95": ci}
     return out
@@ -373,7 +318,7 @@ def table_document(result: TableResult) -> dict[str, Any]:
     """The table as a JSON-able dict (SI units; no NaN: a missing number is None):
     its definition, ``strategies`` and ``passive_curve``, each entry with its name, law,
     settings, ``emd-lab sim`` options and per metric ``{"mean", "ci95": [lo, hi]}``."""
-    t = result.table
+    t = result.study
     return {
         "format": TABLE_FORMAT,
         "version": 1,
@@ -386,6 +331,6 @@ def table_document(result: TableResult) -> dict[str, Any]:
         "road_seeds": list(t.road_seeds()),
         "interval": result.interval_note(),
         "base": t.base.as_dict(),
-        "strategies": [_entry_document(result, k) for k in result.rows(STRATEGY)],
-        "passive_curve": [_entry_document(result, k) for k in result.rows(PASSIVE_CURVE)],
+        "strategies": [_entry_document(result, k) for k in t.rows(STRATEGY)],
+        "passive_curve": [_entry_document(result, k) for k in t.rows(PASSIVE_CURVE)],
     }
