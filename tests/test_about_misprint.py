@@ -1,4 +1,4 @@
-"""The About tab's note on the paper's Eq. 19 misprint (app/dashboard/about.py,
+"""The About tab's note on the paper's Eq. 19 misprint (app/dashboard/sidetabs/about.py,
 model/paper/misprint.py): its numbers are the model's — the RI of Eq. 19 as printed, of the
 physical skyhook and of the passive EMD on ISO C at 72 km/h, simulated here on a few seeds
 with the Paper tab's own runner and again directly with :class:`model.scenario.Scenario` —
@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from app.dashboard.about import NO_PAPER, PAPER_PENDING, MisprintNote, misprint_markdown
+from app.dashboard.sidetabs.about import NO_PAPER, PAPER_PENDING, MisprintNote, misprint_markdown
 from model.paper.claims_time import time_claims
 from model.paper.experiments import Table, time_comparison
 from model.paper.misprint import eq19_effect

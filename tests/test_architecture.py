@@ -8,7 +8,11 @@
   ``emd-lab`` commands, ``app/cli/commands.py``, whose every handler exists and imports (the
   registry's lazy imports keep ``emd-lab --help`` light: tests/test_cli_startup.py);
 * ``model/`` imports no GUI, plotting or distributed-engine library;
-* no module over 450 lines.
+* no module over 450 lines, no function over 60, no class over 250 (the compiled loop excepted);
+* the dashboard's imports run one way through its layers (``app/dashboard/__init__.py``):
+  compute → state → figures, scene → panels → side tabs → spine, each subpackage importing only
+  itself and lower layers; a side tab imports no other side tab; the rest of ``app/`` enters
+  the dashboard by its server only.
 """
 
 from __future__ import annotations
@@ -119,7 +123,7 @@ def test_the_graph_sees_the_known_edges() -> None:
     graph = _graph()
     assert "model.timedomain.simulate" in graph["model.scenario"]
     assert "app.cli.options.freq" in graph["app.cli.commands"]  # `from app.cli.options import freq`
-    assert "app.dashboard.session" in graph["app.dashboard.server"]
+    assert "app.dashboard.spine.session" in graph["app.dashboard.spine.server"]
 
 
 def test_no_import_cycle_in_model_and_app() -> None:
@@ -254,3 +258,81 @@ def test_no_function_over_60_lines_and_no_class_over_250_lines() -> None:
     for path in MODULES.values():
         found += oversized(path.read_text(), str(path.relative_to(REPO)))
     assert not found, "too long:\n" + "\n".join(found)
+
+
+DASHBOARD = "app.dashboard"
+DASHBOARD_LAYERS: tuple[frozenset[str], ...] = (
+    frozenset({"compute"}),
+    frozenset({"state"}),
+    frozenset({"figures", "scene"}),
+    frozenset({"panels"}),
+    frozenset({"sidetabs"}),
+    frozenset({"spine"}),
+)
+"""The dashboard's subpackages, lowest first, as ``app/dashboard/__init__.py`` states them."""
+SIDE_TABS = frozenset({"about", "explore", "paper", "strategies"})
+"""The modules of ``app.dashboard.sidetabs`` that are tabs (the others serve them)."""
+DASHBOARD_ENTRY = "app.dashboard.spine.server"
+"""The one module of the dashboard that the rest of ``app/`` imports (``emd-lab serve``)."""
+
+
+def _layer(module: str) -> int | None:
+    """The layer of a module of the dashboard (None for the package itself or a stray module)."""
+    parts = module.split(".")
+    if len(parts) < 3 or parts[:2] != DASHBOARD.split("."):
+        return None
+    return next((k for k, names in enumerate(DASHBOARD_LAYERS) if parts[2] in names), None)
+
+
+def layering_violations(graph: dict[str, set[str]]) -> list[str]:
+    """The imports of ``graph`` that break the dashboard's layering: a subpackage imports only
+    itself and lower layers; a side tab imports no other side tab; outside the dashboard only
+    :data:`DASHBOARD_ENTRY` is imported; every module lives in a layered subpackage."""
+    prefix = DASHBOARD + "."
+    found = []
+    for source, targets in sorted(graph.items()):
+        mine = _layer(source)
+        if source.startswith(prefix) and mine is None:
+            found.append(f"{source}: not in a subpackage of {DASHBOARD_LAYERS}")
+        for target in sorted(t for t in targets if t.startswith(prefix)):
+            theirs = _layer(target)
+            if mine is None:
+                if not source.startswith(prefix) and not DASHBOARD_ENTRY.startswith(target):
+                    found.append(f"{source} → {target}: enter the dashboard by {DASHBOARD_ENTRY}")
+                continue
+            same = source.split(".")[2] == target.split(".")[2]
+            if theirs is not None and not same and theirs >= mine:
+                found.append(f"{source} → {target}: imports its own or a higher layer")
+            tabs = [m.split(".")[3] for m in (source, target) if m.count(".") == 3]
+            if same and len(tabs) == 2 and set(tabs) <= SIDE_TABS and tabs[0] != tabs[1]:
+                found.append(f"{source} → {target}: a side tab imports another")
+    return found
+
+
+def test_the_layering_check_finds_planted_violations() -> None:
+    d = DASHBOARD
+    fine = {f"{d}.figures.bode": {f"{d}.compute.pipeline", f"{d}.figures.plot_style"}}
+    assert layering_violations(fine) == []
+    planted = {
+        f"{d}.figures.bode": {f"{d}.spine.session"},  # upwards
+        f"{d}.scene.cars": {f"{d}.figures.bode"},  # sideways, the same layer
+        f"{d}.sidetabs.explore": {f"{d}.sidetabs.strategies", f"{d}.sidetabs.engine_job"},
+        f"{d}.flat": set(),  # a module outside the subpackages
+        "app.cli.freq": {f"{d}.figures.bode"},  # entered elsewhere than the server
+        "app.cli.serve": {d, f"{d}.spine", DASHBOARD_ENTRY},
+    }
+    found = layering_violations(planted)
+    assert len(found) == 5, found
+    assert not [f for f in found if "engine_job" in f or "app.cli.serve" in f]
+
+
+def test_the_dashboard_imports_run_one_way_through_its_layers() -> None:
+    graph = _graph()
+    assert all(
+        _layer(m) is not None for m in graph if m.startswith(DASHBOARD + ".") and m.count(".") > 2
+    )
+    assert {m.split(".")[2] for m in graph if _layer(m) is not None} == set().union(
+        *DASHBOARD_LAYERS
+    )
+    found = layering_violations(graph)
+    assert not found, "the dashboard's layering is broken:\n" + "\n".join(found)

@@ -1,6 +1,7 @@
-"""The server's simulation budget (app/dashboard/budget.py), no browser: a fair FIFO gate of N
-slots — never more than N at once, first come first served, a superseded waiter leaves without
-a slot, each waiter knows its place — and a tab's stage that waits says so in its status line.
+"""The server's simulation budget (app/dashboard/compute/budget.py), no browser: a fair FIFO
+gate of N slots — never more than N at once, first come first served, a superseded waiter
+leaves without a slot, each waiter knows its place — and a tab's stage that waits says so in
+its status line.
 """
 
 from __future__ import annotations
@@ -12,20 +13,18 @@ from typing import Any
 
 import pytest
 
-from app.dashboard.budget import SimulationBudget, default_slots, waiting_message
-from app.dashboard.owner import TabOwner
-from app.dashboard.pipeline import dashboard_scenario
-from app.dashboard.stages import StagedRecompute
-from app.dashboard.state import SetInputs
+from app.dashboard.compute.budget import SimulationBudget, default_slots, waiting_message
+from app.dashboard.compute.pipeline import dashboard_scenario
+from app.dashboard.spine.stages import StagedRecompute
+from app.dashboard.state.owner import TabOwner
+from app.dashboard.state.tab import SetInputs
 from model.params import SuspensionParams
 from model.scenario import Scenario
+from tests.waiting import wait_until
 
 
 def _wait(condition: Callable[[], object], what: str, timeout_s: float = 10.0) -> None:
-    deadline = time.monotonic() + timeout_s
-    while not condition():
-        assert time.monotonic() < deadline, f"timed out waiting for {what}"
-        time.sleep(0.002)
+    wait_until(condition, timeout_s, what, interval_s=0.002)
 
 
 def _queue_behind(
@@ -205,7 +204,7 @@ def test_a_tab_that_waits_for_a_slot_says_so_and_then_computes() -> None:
     got: list[int] = []
     others = _queue_behind(budget, 2, got, hold_s=0.3)
     seen: list[str] = []
-    tab = threading.Thread(target=stages, args=(owner.state.gen, None, lambda: True))
+    tab = threading.Thread(target=stages, args=(owner.state.gen, lambda: True))
     tab.start()
     _wait(lambda: owner.state.status.kind == "waiting", "the tab to wait")
     seen.append(owner.state.status.markdown())
@@ -241,7 +240,7 @@ def test_a_superseded_request_leaves_the_queue_without_simulating(
     assert budget.acquire()
     current = threading.Event()
     current.set()
-    tab = threading.Thread(target=stages, args=(owner.state.gen, None, current.is_set))
+    tab = threading.Thread(target=stages, args=(owner.state.gen, current.is_set))
     tab.start()
     _wait(lambda: owner.state.status.kind == "waiting", "the tab to wait")
     current.clear()

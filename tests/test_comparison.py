@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.dashboard.comparison import describe_design, moved_to_road, road_of
-from app.dashboard.energy import energy_figure, energy_flows
-from app.dashboard.pipeline import TimeCache, compute_time
-from app.dashboard.readout import metrics_markdown
+from app.dashboard.compute.comparison import describe_design, moved_to_road, road_of
+from app.dashboard.compute.pipeline import TimeCache, compute_time
+from app.dashboard.figures.energy import energy_figure, energy_flows
+from app.dashboard.figures.readout import metrics_markdown
 from model.params import SuspensionParams
 from model.scenario import Scenario
 

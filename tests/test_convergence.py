@@ -8,8 +8,8 @@ import json
 import pytest
 
 from app.cli.main import main
-from app.dashboard.pipeline import TimeCache, compute_time, verify_time
-from app.dashboard.readout import metrics_markdown
+from app.dashboard.compute.pipeline import TimeCache, compute_time, verify_time
+from app.dashboard.figures.readout import metrics_markdown
 from model.params import SuspensionParams
 from model.scenario import Scenario
 from model.timedomain.controllers import CONTROLLER_NAMES

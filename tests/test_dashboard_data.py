@@ -11,10 +11,10 @@ import time
 import numpy as np
 import pytest
 
-from app.dashboard.controls import InputError, check_control_ranges
-from app.dashboard.files import series_file
-from app.dashboard.paper_tab import FIGURE_BUTTONS, FIGURE_SCENARIOS
-from app.dashboard.pipeline import compute_time
+from app.dashboard.compute.pipeline import compute_time
+from app.dashboard.panels.controls import InputError, check_control_ranges
+from app.dashboard.panels.files import series_file
+from app.dashboard.sidetabs.paper import FIGURE_BUTTONS, FIGURE_SCENARIOS
 from app.paper.data import PaperData, PaperResults
 from app.paper.figures import FIGURE_TITLES
 from model.paper.experiments import plan

@@ -1,6 +1,6 @@
 """Every dashboard control at its extremes, through the path the page uses: the controls'
-values → :func:`app.dashboard.controls.read_scenario` → the tab's staged recompute
-(:class:`app.dashboard.stages.StagedRecompute`: frequency domain, every shown law, the
+values → :func:`app.dashboard.panels.controls.read_scenario` → the tab's staged recompute
+(:class:`app.dashboard.spine.stages.StagedRecompute`: frequency domain, every shown law, the
 half-step checks), with the peak memory of each request measured in a child process.
 
 The dearest request the controls allow (:data:`DEAREST`): the top speed of the slider
@@ -34,12 +34,10 @@ from typing import Any
 import numpy as np
 import pytest
 
-from app.dashboard.budget import SimulationBudget
-from app.dashboard.controls import ModelHandles, read_scenario
-from app.dashboard.files import read_road_upload
-from app.dashboard.owner import TabOwner
-from app.dashboard.plan import initial_shown, plan
-from app.dashboard.specs import (
+from app.dashboard.compute.budget import SimulationBudget
+from app.dashboard.panels.controls import ModelHandles, read_scenario
+from app.dashboard.panels.files import read_road_upload
+from app.dashboard.panels.specs import (
     ADVANCED,
     EVENT_BOXES,
     ROAD_OPTIONS,
@@ -49,8 +47,10 @@ from app.dashboard.specs import (
     r_c_range,
     strategy_label,
 )
-from app.dashboard.stages import StagedRecompute
-from app.dashboard.state import SetInputs, TabState
+from app.dashboard.spine.plan import initial_shown, plan
+from app.dashboard.spine.stages import StagedRecompute
+from app.dashboard.state.owner import TabOwner
+from app.dashboard.state.tab import SetInputs, TabState
 from model import limits
 from model.roads.events import parse_event_road
 from model.roads.profiles import MAX_CSV_BYTES, MAX_CSV_ROWS
@@ -196,7 +196,7 @@ def page_request(scenario: Scenario) -> TabState:
     owner = TabOwner()
     owner.dispatch(SetInputs(scenario))
     stages = StagedRecompute(owner, _Page(), _Worker(), lambda: None, SimulationBudget(1))  # type: ignore[arg-type]
-    stages(owner.state.gen, None, lambda: True)
+    stages(owner.state.gen, lambda: True)
     return owner.state
 
 

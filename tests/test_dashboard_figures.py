@@ -10,9 +10,11 @@ import re
 import numpy as np
 import pytest
 
-from app.dashboard.about import about_markdown
-from app.dashboard.bode import COHERENCE_MIN, bode_figure
-from app.dashboard.geometry import (
+from app.dashboard.compute.pipeline import compute_frequency, compute_time
+from app.dashboard.figures.bode import COHERENCE_MIN, bode_figure
+from app.dashboard.figures.psd import psd_figure
+from app.dashboard.figures.readout import metrics_markdown
+from app.dashboard.scene.geometry import (
     LEAD_M,
     PINNED_ROAD_HALF_WIDTH,
     ROAD_HALF_WIDTH,
@@ -21,10 +23,9 @@ from app.dashboard.geometry import (
     road_geometry,
     zigzag_ribbon,
 )
-from app.dashboard.pipeline import compute_frequency, compute_time
-from app.dashboard.psd import psd_figure
-from app.dashboard.readout import metrics_markdown
+from app.dashboard.sidetabs.about import about_markdown
 from model.frequency.performance import frequency_panel
+from model.limits import MIN_STEPS_PER_FEATURE
 from model.params import SuspensionParams
 from model.quoted_facts import model_facts
 from model.roads.spectrum import road_spectrum
@@ -173,7 +174,28 @@ def test_readout_names_each_models_ri_and_why_they_differ(passive) -> None:
     simulated = time.runs["passive"].metrics.ride_index_m_s2
     assert f"{simulated / freq.modified.ride_index_m_s2 - 1:+.1%}" in text
     assert f"{facts.back_emf_excess:+.1%}" in text and "back-EMF" in text
-    assert "metrics after 1 s" in text
+    assert (
+        "metrics after 1 s; time step 0.2 ms, each law's default: the road's finest feature, if "
+        f"any, passes in ≥ {MIN_STEPS_PER_FEATURE} steps" in text
+    )
+    assert "Finer time step" not in text
+
+
+def test_readout_says_when_the_resolution_rule_refined_the_step() -> None:
+    """A 0.1 m bump at 150 km/h passes in 2.4 ms: 20 steps need 0.12 ms, not the default
+    0.2 ms; the header says the step was refined and the caution below says why."""
+    params = SuspensionParams(speed=150 / 3.6)
+    scenario = Scenario(params, "passive", "bump:length=0.1", duration_s=2.0)
+    step = scenario.time_step()
+    assert step.note is not None and step.time_step_s < step.default_step_s
+    time = compute_time(scenario, selected_only=True)
+    assert time is not None and time.resolution_notes == (step.note,)
+    text = metrics_markdown(None, time)
+    shown = f"{step.time_step_s * 1e3:.3g}"
+    assert shown == "0.12"
+    assert f"; time step {shown} ms, refined by the resolution rule (see below)):" in text
+    assert "each law's default" not in text
+    assert "**⚠ Finer time step (resolution rule, docs/model.md §3):** " + step.note in text
 
 
 def test_about_states_what_the_model_computes() -> None:

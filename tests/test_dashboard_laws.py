@@ -11,16 +11,16 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from app.dashboard.controls import check_control_ranges
-from app.dashboard.laws import paper_laws, time_laws
-from app.dashboard.pipeline import (
+from app.dashboard.compute.laws import paper_laws, time_laws
+from app.dashboard.compute.pipeline import (
     MODIFIED_FREQ_PARAMS,
     PAPER_FREQ_PARAMS,
     compute_frequency,
     compute_time,
 )
-from app.dashboard.readout import METRIC_ROWS, metrics_markdown
-from app.dashboard.specs import ADVANCED, EVENT_BOXES, SLIDERS, STRATEGY_OPTIONS
+from app.dashboard.figures.readout import METRIC_ROWS, metrics_markdown
+from app.dashboard.panels.controls import check_control_ranges
+from app.dashboard.panels.specs import ADVANCED, EVENT_BOXES, SLIDERS, STRATEGY_OPTIONS
 from model import limits
 from model.frequency.performance import frequency_panel
 from model.params import SuspensionParams

@@ -1,6 +1,6 @@
 """A tab's state and what it sends to the page, without viser or a browser.
 
-The state changes only through the pure rules of ``app/dashboard/state.py`` (an intent, or a
+The state changes only through the pure rules of ``app/dashboard/state/tab.py`` (an intent, or a
 stage's result of the newest request); ``plan`` says which elements to resend, with what, in
 which stage. The page here is a dict of content keys, driven exactly as the page writer drives
 the real one.
@@ -14,12 +14,12 @@ from typing import Any
 import numpy as np
 import pytest
 
-from app.dashboard.cache import TimeCache
-from app.dashboard.comparison import PinRoads
-from app.dashboard.owner import TabOwner
-from app.dashboard.pipeline import compute_frequency, compute_time, verify_time
-from app.dashboard.plan import CHEAP, Update, content_of, initial_shown, plan, shown_after
-from app.dashboard.state import (
+from app.dashboard.compute.cache import TimeCache
+from app.dashboard.compute.comparison import PinRoads
+from app.dashboard.compute.pipeline import compute_frequency, compute_time, verify_time
+from app.dashboard.spine.plan import CHEAP, Update, content_of, initial_shown, plan, shown_after
+from app.dashboard.state.owner import TabOwner
+from app.dashboard.state.tab import (
     NOTHING_TO_PIN,
     Checks,
     ClearPin,

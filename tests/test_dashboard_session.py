@@ -13,10 +13,10 @@ from collections.abc import Callable, Iterator
 
 import pytest
 
-from app.dashboard.server import DashboardServer
-from app.dashboard.session import ClientSession
-from app.dashboard.specs import set_value
-from app.dashboard.state import TabState
+from app.dashboard.panels.specs import set_value
+from app.dashboard.spine.server import DashboardServer
+from app.dashboard.spine.session import ClientSession
+from app.dashboard.state.tab import TabState
 from tests.server_harness import HeadlessTab, free_port
 
 pytestmark = pytest.mark.server

@@ -34,11 +34,12 @@ from model.paper import claims_frequency, claims_time, plan
 from model.paper.configurations import CONFIGURATIONS
 from model.params import PARAM_UNITS, SuspensionParams
 from model.quoted_facts import BACK_EMF_DURATION_S, BACK_EMF_SEEDS, model_facts
-from model.roads import events, profiles, synthesis
+from model.roads import content, events, profiles, synthesis
 from model.roads.spectrum import ISO_CLASSES, ISO_N0, RoadSpectrum, road_spectrum
 from model.scenario import Scenario
 from model.studies import inputs
 from model.timedomain import convergence, simulate
+from tests import test_road_content as road_content
 
 REPO = Path(__file__).resolve().parents[1]
 DOC = REPO / "docs" / "model.md"
@@ -302,6 +303,42 @@ def test_time_domain_numbers() -> None:
     )
 
 
+def test_loaded_profile_numbers() -> None:
+    """§3.4's rule for a loaded profile and the measurement that chose its share (the runs are
+    tests/test_road_content.py's, whose bounds the page quotes)."""
+    check("still carries NUM % of its slope (elevation-rate)", 100 * content.CONTENT_SHARE)
+    check("below which NUM % of that spectrum lies", 100 * content.CONTENT_SHARE)
+    check("half-overlapping segments of NUM slopes", content.SEGMENT_SAMPLES)
+    check("its grid would hold over NUM times its", content.MAX_GRID_FACTOR)
+    check("from the synthesis's NUM m onto", synthesis.SYNTHESIS_DX_M)
+    kept, edge = (float(v) for v in quoted("keeps NUM % of its slope variance at wavelengths "
+                                           "from NUM times its band's shortest up", 2))  # fmt: skip
+    default = simulate.DEFAULT_TIME_STEP_S
+    coarsest, ratios = 0.0, []
+    for kind in ("1 mm", "5 mm", "20 kHz"):
+        profile = road_content.iso_csv(kind, 10.0)
+        spectrum = content.slope_spectrum(profile.x, profile.elevation_m)
+        assert spectrum is not None
+        scale = road_content.SPEED if profile.axis == "time" else 1.0  # a period → a wavelength
+        size = {s: scale / content.share_frequency(spectrum, s) for s in (0.99, kept / 100, 0.999)}
+        assert size[kept / 100] >= edge * synthesis.FINEST_WAVELENGTH_M, kind
+        check("At NUM % its finest wavelength is NUM m", 100 * content.CONTENT_SHARE, size[0.99])
+        coarsest = max(coarsest, size[0.999])
+        ratios.append(default / (size[0.999] / road_content.SPEED / limits.MIN_STEPS_PER_FEATURE))
+    check("with every metric within NUM % of a run", 100 * road_content.METRIC_TOLERANCE)
+    (share, dx) = quoted("A share of NUM % would take the kinks for content (its wavelength "
+                         "falls below NUM m)", 2)  # fmt: skip
+    assert float(share) == 99.9 and coarsest < float(dx) == synthesis.SYNTHESIS_DX_M
+    check("at a step NUM–NUM times finer", min(ratios), max(ratios))
+    fine = road_content.UNRESOLVED
+    check(
+        "with a NUM cm sine carrying NUM % of the slope variance, at NUM m/s and the default "
+        "step (the sine passing in NUM steps), moves no metric by more than NUM %",
+        100 * fine["wavelength_m"], 100 * fine["share"], fine["speed_m_s"],
+        fine["wavelength_m"] / fine["speed_m_s"] / default, 100 * road_content.METRIC_TOLERANCE,
+    )  # fmt: skip
+
+
 def test_section_3c_and_4_numbers() -> None:
     check("The default f_cross = NUM Hz", P.f_cross)
     check(
@@ -407,6 +444,7 @@ def test_every_number_on_the_page_is_checked() -> None:
         test_section_2b_numbers,
         test_quoted_facts_and_the_frequency_conventions,
         test_time_domain_numbers,
+        test_loaded_profile_numbers,
         test_section_3c_and_4_numbers,
         test_section_6_numbers,
         test_strategy_rows_are_simulated,

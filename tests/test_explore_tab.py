@@ -1,4 +1,4 @@
-"""The dashboard's Explore tab (app/dashboard/explore_tab.py) on a viser server in this
+"""The dashboard's Explore tab (app/dashboard/sidetabs/explore.py) on a viser server in this
 process, driven through its handles (no browser): study, scatter, show design, cancel, close."""
 
 from __future__ import annotations
@@ -13,8 +13,8 @@ from typing import Any
 import pytest
 import viser
 
-from app.dashboard.explore_tab import ExploreTab
-from app.dashboard.specs import set_value
+from app.dashboard.panels.specs import set_value
+from app.dashboard.sidetabs.explore import ExploreTab
 from app.explore.engine import Engine, runs_per_task, study_setup
 from model.params import SuspensionParams
 from model.scenario import Scenario

@@ -13,7 +13,7 @@ import psutil
 import pytest
 
 from app.cli.main import build_parser
-from app.dashboard.server import PortInUseError, check_port_free
+from app.dashboard.spine.server import PortInUseError, check_port_free
 from tests.server_harness import REPO, HeadlessTab, ServerProcess, free_port, headless_tab
 
 

@@ -24,7 +24,7 @@ from typing import Any
 
 import pytest
 
-from app.dashboard.specs import EVENT_BOXES, ROAD_OPTIONS, SLIDERS
+from app.dashboard.panels.specs import EVENT_BOXES, ROAD_OPTIONS, SLIDERS
 from tests.server_harness import HeadlessTab, PeakRss, ServerProcess
 from tests.test_dashboard_extremes import FINEST_M, TOP_SPEED_KMH, finest_sine_start_m
 

@@ -1,4 +1,4 @@
-"""The dashboard's Strategies tab (app/dashboard/strategies_tab.py) on a viser server in this
+"""The dashboard's Strategies tab (app/dashboard/sidetabs/strategies.py) on a viser server in this
 process, driven through its handles (no browser): a table for the tab's settings, its picture
 (every strategy, the passive curve, the animated entry ringed), the stale mark, "Use this law",
 cancel and close; and in a whole session (a dashboard server, a headless tab), "Use this law"
@@ -17,11 +17,11 @@ import viser
 
 from app.cli.main import build_parser
 from app.cli.strategies import table_from_args
-from app.dashboard.server import DashboardServer
-from app.dashboard.specs import set_value
-from app.dashboard.state import TabState
-from app.dashboard.strategies_tab import StrategiesTab
-from app.dashboard.strategies_view import animated_row, cli_command, table_key
+from app.dashboard.panels.specs import set_value
+from app.dashboard.sidetabs.strategies import StrategiesTab
+from app.dashboard.sidetabs.strategies_view import animated_row, cli_command, table_key
+from app.dashboard.spine.server import DashboardServer
+from app.dashboard.state.tab import TabState
 from model.params import SuspensionParams
 from model.scenario import Scenario
 from model.studies.strategy_table import PASSIVE_CURVE, STRATEGY
@@ -91,7 +91,7 @@ def computed(tab: tuple[StrategiesTab, Page]) -> tuple[StrategiesTab, Page]:
     page.state = dataclasses.replace(page.state, inputs=CURRENT, time_scenario=CURRENT)
     strategies.follow()
     result = strategies.result
-    if result is None or not result.complete or result.table.n_seeds != 2 or strategies.stale():
+    if result is None or not result.complete or result.study.n_seeds != 2 or strategies.stale():
         _start_small_table(strategies)
         _wait_done(strategies)
     assert strategies.result is not None and strategies.result.complete
@@ -107,7 +107,7 @@ def test_a_table_of_the_tabs_settings_fills_the_picture(tab: tuple[StrategiesTab
     assert not h.run.disabled and h.cancel.disabled and not h.progress.visible
     result = strategies.result
     assert result is not None and result.complete, h.status.content
-    t = result.table
+    t = result.study
     assert (t.road, t.base.speed, t.base.ms, t.n_seeds, t.duration_s) == ("D", 15.0, 300.0, 2, 2)
     assert h.progress.value == 100.0 and "✓ 22 entries × 2 road seeds" in h.status.content
     figure = _figure(strategies)
@@ -117,10 +117,10 @@ def test_a_table_of_the_tabs_settings_fills_the_picture(tab: tuple[StrategiesTab
     names = [trace["name"] for trace in figure["data"]]
     assert "passive EMD" in names[0] and "envelope" in names[0]
     points = [n for n in names[1:] if n.startswith("simulation: ")]
-    assert len(points) == len(result.rows(STRATEGY)) >= 7
+    assert len(points) == len(result.study.rows(STRATEGY)) >= 7
     assert sum("— animated" in n for n in points) == 1
     assert names[-1].startswith("animated: simulation of SAEMSS-B")
-    assert len(figure["data"][0]["x"]) == len(result.rows(PASSIVE_CURVE))
+    assert len(figure["data"][0]["x"]) == len(result.study.rows(PASSIVE_CURVE))
     assert "simulation of SAEMSS-B" in h.rows.content and "**(animated)**" in h.rows.content
     assert h.stale.content == ""
     command = cli_command(t)
@@ -191,7 +191,7 @@ def test_cancel_stops_a_running_table(tab: tuple[StrategiesTab, Page]) -> None:
     set_value(h.duration, 30.0)
     strategies.start()
     deadline = time.monotonic() + 60
-    while strategies.result is None or strategies.result.table.n_seeds != 100:
+    while strategies.result is None or strategies.result.study.n_seeds != 100:
         assert time.monotonic() < deadline, f"no progress: {h.status.content}"
         time.sleep(0.05)
     strategies.cancel()

@@ -1,4 +1,4 @@
-"""The workaround of app/dashboard/viser_fixes.py: viser's message buffers get an event whose
+"""The workaround of app/dashboard/spine/viser_fixes.py: viser's message buffers get an event whose
 set() off the event loop does nothing, while the loop's own set() still wakes a waiter."""
 
 from __future__ import annotations
@@ -8,8 +8,8 @@ import threading
 
 from viser.infra._async_message_buffer import AsyncMessageBuffer
 
-from app.dashboard import viser_fixes
-from app.dashboard.viser_fixes import LoopOnlyEvent
+from app.dashboard.spine import viser_fixes
+from app.dashboard.spine.viser_fixes import LoopOnlyEvent
 
 
 def test_set_off_the_loop_does_nothing_and_the_loop_set_wakes_the_waiter() -> None:

@@ -14,7 +14,7 @@ import time
 
 import pytest
 
-from app.dashboard.specs import strategy_label
+from app.dashboard.panels.specs import strategy_label
 from tests.browser.harness import DashboardPage, ServerProcess
 from tests.server_harness import PeakRss
 from tests.test_dashboard_extremes import FINEST_M, TOP_SPEED_KMH, finest_sine_start_m

@@ -1,6 +1,6 @@
 """The Explore tab in a real browser: a tiny study fills the Pareto scatter, and showing a
-design sets the tab's controls to it (app/dashboard/explore_tab.py, wired into the page by
-app/dashboard/layout.py and session.py)."""
+design sets the tab's controls to it (app/dashboard/sidetabs/explore.py, wired into the page by
+app/dashboard/spine/layout.py and session.py)."""
 
 from __future__ import annotations
 

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from app.dashboard.paper_tab import FIGURE_BUTTONS
-from app.dashboard.specs import STRATEGY_OPTIONS, label_of
+from app.dashboard.panels.specs import STRATEGY_OPTIONS, label_of
+from app.dashboard.sidetabs.paper import FIGURE_BUTTONS
 from model.timedomain.timeseries import OUT_COLUMNS
 from tests.browser.harness import (
     ADVANCED_LABELS,

@@ -1,7 +1,7 @@
 """The Strategies tab in a real browser: a small strategy table fills the comfort/road-holding
 picture with the animated entry ringed, and "Use this law" sets the model panel's strategy
-from it (app/dashboard/strategies_tab.py, wired into the page by app/dashboard/layout.py and
-session.py)."""
+from it (app/dashboard/sidetabs/strategies.py, wired into the page by
+app/dashboard/spine/layout.py and session.py)."""
 
 from __future__ import annotations
 
