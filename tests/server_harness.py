@@ -26,6 +26,8 @@ import zstandard
 from viser import _messages
 from websockets.sync.client import ClientConnection, connect
 
+from tests.waiting import wait_until
+
 REPO = Path(__file__).resolve().parents[1]
 _UPDATE_RE = re.compile(r"\(update (\d+)\)")
 
@@ -108,17 +110,21 @@ class ServerProcess:
         )
         if timeout_s is None:
             timeout_s = 300.0 if wait_paper else 180.0
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
+
+        def ready() -> bool:
             if self.proc.poll() is not None:
                 raise RuntimeError(f"server exited early:\n{self.log_text()}")
             text = self.log_text()
-            ready = "dashboard: http" in text and "simulation kernel ready" in text
-            if ready and (not wait_paper or "paper figures ready" in text):
-                return
-            time.sleep(0.1)
-        self.stop()
-        raise RuntimeError(f"server did not start within {timeout_s} s:\n{self.log_text()}")
+            up = "dashboard: http" in text and "simulation kernel ready" in text
+            return up and (not wait_paper or "paper figures ready" in text)
+
+        try:
+            wait_until(ready, timeout_s, "the server's start", interval_s=0.1)
+        except AssertionError:
+            self.stop()
+            raise RuntimeError(
+                f"server did not start within {timeout_s} s:\n{self.log_text()}"
+            ) from None
 
     @property
     def pid(self) -> int:

@@ -9,7 +9,7 @@ what a disconnect releases.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 
 import pytest
 
@@ -18,6 +18,7 @@ from app.dashboard.spine.server import DashboardServer
 from app.dashboard.spine.session import ClientSession
 from app.dashboard.state.tab import TabState
 from tests.server_harness import HeadlessTab, free_port
+from tests.waiting import wait_until
 
 pytestmark = pytest.mark.server
 
@@ -38,13 +39,6 @@ def tab(dashboard: DashboardServer) -> Iterator[tuple[HeadlessTab, ClientSession
         yield headless, dashboard.sessions[client_id]
 
 
-def _wait(condition: Callable[[], object], what: str, timeout_s: float = 60.0) -> None:
-    deadline = time.monotonic() + timeout_s
-    while not condition():
-        assert time.monotonic() < deadline, f"timed out waiting for {what}"
-        time.sleep(0.02)
-
-
 def _sent(session: ClientSession, gen: int) -> list[tuple[int, tuple[str, ...]]]:
     return [(stage, elements) for g, stage, elements in session.page.history if g == gen]
 
@@ -55,7 +49,9 @@ def test_a_slider_change_goes_out_stage_by_stage(tab: tuple[HeadlessTab, ClientS
     headless.set_value("k_a [kN/m]", 150.0)
     headless.wait_status("up to date", after=n)
     gen = session.state.gen
-    _wait(lambda: ("metrics",) in [e for s, e in _sent(session, gen) if s == 4], "the checks")
+    wait_until(
+        lambda: ("metrics",) in [e for s, e in _sent(session, gen) if s == 4], 60, "the checks"
+    )
     sent = _sent(session, gen)
     stages = [stage for stage, _ in sent]
     assert stages == sorted(stages) and stages[0] == 1, sent
@@ -86,7 +82,9 @@ def test_a_burst_of_events_is_coalesced_and_ends_on_the_newest(
     values = [5.6 + 0.1 * k for k in range(20)]
     for value in values:
         headless.set_value("R [Ω]", round(value, 1))
-    _wait(lambda: session.state.gen == n + 20 and session.state.stage >= 3, "the last request")
+    wait_until(
+        lambda: session.state.gen == n + 20 and session.state.stage >= 3, 60, "the last request"
+    )
     computed = {g for g, stage, _ in session.page.history if g > n and stage >= 2}
     assert len(computed) < 20, f"{len(computed)} simulations landed for 20 events"
     assert max(computed) == n + 20, "the newest request lands last"
@@ -98,7 +96,7 @@ def test_playing_moves_the_cursor_and_never_resends_e_t(
     tab: tuple[HeadlessTab, ClientSession],
 ) -> None:
     _, session = tab
-    _wait(lambda: session.state.stage == 4 and session.state.animation.playing, "playing")
+    wait_until(lambda: session.state.stage == 4 and session.state.animation.playing, 60, "playing")
     time.sleep(0.5)  # the checks' readout goes out; the hold after the result ends
     start = len(session.page.history)
     t0 = session.state.animation.time_s
@@ -119,7 +117,7 @@ def test_a_pin_and_its_clearing_through_the_buttons(
     headless.set_value("Pin as reference", True)
     headless.wait_status("up to date", after=n)
     gen = session.state.gen
-    _wait(lambda: any("energy" in e for _, e in _sent(session, gen)), "the pinned spectra")
+    wait_until(lambda: any("energy" in e for _, e in _sent(session, gen)), 60, "the pinned spectra")
     assert session.state.pin is not None and session.state.pin.number == 1
     sent = {e for _, elements in _sent(session, gen) for e in elements}
     assert {"pinned car", "voltage", "energy", "pin info", "clear pin"} <= sent
@@ -136,8 +134,12 @@ def test_a_closed_tab_releases_its_threads(dashboard: DashboardServer) -> None:
         (client_id,) = set(dashboard.sessions) - before
         session = dashboard.sessions[client_id]
         assert session.worker.alive and session.animator.alive
-    _wait(lambda: client_id not in dashboard.sessions, "the disconnect")
-    _wait(lambda: not session.worker.alive and not session.animator.alive, "the threads' end")
+    wait_until(lambda: client_id not in dashboard.sessions, 60, "the disconnect")
+    wait_until(
+        lambda: not session.worker.alive and not session.animator.alive, 60, "the threads' end"
+    )
     # close() drops the results right after both threads end: wait for it, not race it
-    _wait(lambda: session.state.time is None and session.state.freq is None, "the results' drop")
+    wait_until(
+        lambda: session.state.time is None and session.state.freq is None, 60, "the results' drop"
+    )
     assert session.state == TabState()

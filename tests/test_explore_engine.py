@@ -36,6 +36,7 @@ from model.studies.strategy_table import (
     entries_table,
     table_runs,
 )
+from tests.waiting import wait_until
 
 pytestmark = pytest.mark.slow
 
@@ -89,10 +90,9 @@ def test_cancel_stops_the_outstanding_tasks(engine: Engine) -> None:
     thread.join(30)
     assert not thread.is_alive() and time.monotonic() - t0 < 5
     assert len(errors) == 1 and isinstance(errors[0], StudyCancelledError)
-    deadline = time.monotonic() + 10
-    while _scheduler_tasks(engine) and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert _scheduler_tasks(engine) == 0  # nothing outstanding on the cluster
+    wait_until(  # nothing outstanding on the cluster
+        lambda: _scheduler_tasks(engine) == 0, 10, "the scheduler's tasks to go", interval_s=0.1
+    )
     with pytest.raises(StudyCancelledError):  # the engine stays cancelled …
         run_study(engine, Study((parse_range("alpha=0:1"),), duration_s=2.0, samples=2))
     engine.reset_cancel()  # … until reset
@@ -242,10 +242,13 @@ def test_a_cancelled_study_leaves_no_task_on_an_external_scheduler() -> None:
             external.cancel()
             thread.join(30)
             assert len(errors) == 1 and isinstance(errors[0], StudyCancelledError)
-            while tasks() and time.monotonic() < t0 + 5:
-                time.sleep(0.05)
+            wait_until(  # within 5 s of the cancel
+                lambda: tasks() == 0,
+                max(0.0, t0 + 5 - time.monotonic()),
+                f"the scheduler to drop the cancelled study's {before} tasks",
+                interval_s=0.05,
+            )
             print(f"{before} tasks, 0 left {time.monotonic() - t0:.2f} s after the cancel")
-            assert tasks() == 0, list(scheduler.tasks)[:5]
         assert tasks() == 0
         assert cluster.status.name == "running" and len(scheduler.workers) == 1
 

@@ -21,6 +21,7 @@ from model.scenario import Scenario
 from model.studies.results import design_table, run_table, summarise
 from model.studies.runs import RunOutcome, RunSetup, RunSpec, plan_runs, run_batch
 from tests.server_harness import free_port
+from tests.waiting import wait_until
 
 pytestmark = pytest.mark.slow
 
@@ -53,10 +54,7 @@ def tab(server: viser.ViserServer) -> Iterator[tuple[ExploreTab, Page]]:
 
 
 def _wait_done(explore: ExploreTab, timeout_s: float = 120.0) -> None:
-    deadline = time.monotonic() + timeout_s
-    while explore.job.running and time.monotonic() < deadline:
-        time.sleep(0.05)
-    assert not explore.job.running, "the study did not finish"
+    wait_until(lambda: not explore.job.running, timeout_s, "the study's end", interval_s=0.05)
 
 
 def _layout(explore: ExploreTab) -> dict[str, Any]:
@@ -133,10 +131,12 @@ def test_cancel_stops_a_running_study(tab: tuple[ExploreTab, Page]) -> None:
     set_value(explore.seeds, 1)
     set_value(explore.duration, 10.0)
     explore.start()
-    deadline = time.monotonic() + 60
-    while explore.result is None or explore.result.study.samples != 2000:
-        assert time.monotonic() < deadline, "no progress"
-        time.sleep(0.05)
+    wait_until(
+        lambda: explore.result is not None and explore.result.study.samples == 2000,
+        60,
+        "progress of the 2000-design study",
+        interval_s=0.05,
+    )
     explore.cancel()
     t0 = time.monotonic()
     _wait_done(explore, 10.0)
@@ -199,10 +199,7 @@ def test_close_shuts_the_cluster(server: viser.ViserServer) -> None:
     explore.start()
     explore.close()  # while the study starts its cluster
     _wait_done(explore)
-    deadline = time.monotonic() + 30
-    while explore.job.engine is not None and time.monotonic() < deadline:
-        time.sleep(0.05)
-    assert explore.job.engine is None
+    wait_until(lambda: explore.job.engine is None, 30, "the engine's release", interval_s=0.05)
     if explore.job.closing is not None:  # the cluster had started: it is being closed
         explore.job.closing.join(30)
         assert not explore.job.closing.is_alive()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import gc
 import re
 import socket
@@ -15,6 +16,7 @@ import pytest
 from app.cli.main import build_parser
 from app.dashboard.spine.server import PortInUseError, check_port_free
 from tests.server_harness import REPO, HeadlessTab, ServerProcess, free_port, headless_tab
+from tests.waiting import wait_until
 
 
 def test_serve_defaults_to_localhost_8080() -> None:
@@ -66,9 +68,12 @@ def test_connect_disconnect_cycles_release_threads_and_memory(server: ServerProc
     threads0, rss0 = proc.num_threads(), proc.memory_info().rss
     for _ in range(100):
         headless_tab(server.url)
-    deadline = time.monotonic() + 10
-    while proc.num_threads() > threads0 and time.monotonic() < deadline:
-        time.sleep(0.2)
+    # Up to 10 s for the tabs' threads to end; a timeout is no failure here: viser's pool may
+    # keep a thread or two, which the assertion below allows.
+    with contextlib.suppress(AssertionError):
+        wait_until(
+            lambda: proc.num_threads() <= threads0, 10, "the tabs' threads' end", interval_s=0.2
+        )
     gc.collect()
     threads1, rss1 = proc.num_threads(), proc.memory_info().rss
     growth_mb = (rss1 - rss0) / 2**20

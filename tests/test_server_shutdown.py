@@ -16,6 +16,7 @@ import psutil
 import pytest
 
 from tests.server_harness import HeadlessTab, ServerProcess
+from tests.waiting import wait_until
 
 pytestmark = [pytest.mark.server, pytest.mark.slow]
 
@@ -68,9 +69,10 @@ def _stop_and_check(server: ServerProcess, signum: int, children: list[psutil.Pr
     log = server.log_text()
     print(f"{signal.Signals(signum).name}: exit {code} after {elapsed:.2f} s, "
           f"{len(children)} children")  # fmt: skip
-    deadline = time.monotonic() + 5  # reaped by init, or the last one finishing its exit
-    while _alive(children) and time.monotonic() < deadline:
-        time.sleep(0.1)
+    # Up to 5 s for the children to go (reaped by init, or the last one finishing its exit); a
+    # timeout is reported by the assertions below, after the ones on the exit and the log.
+    with contextlib.suppress(AssertionError):
+        wait_until(lambda: not _alive(children), 5, "the children's exit", interval_s=0.1)
     left = _alive(children)
     for p in children:  # never leave them to the next test (psutil checks the pid's identity)
         with contextlib.suppress(psutil.NoSuchProcess):
@@ -135,10 +137,8 @@ def test_server_stops_while_the_explore_cluster_starts(server: ServerProcess, na
     tab = HeadlessTab(server.url)
     try:
         _start_study(server, tab, samples=2000, duration_s=10.0)
-        deadline = time.monotonic() + 30
-        while not _tree(server.pid) and time.monotonic() < deadline:
-            time.sleep(0.02)
-        time.sleep(0.3)
+        wait_until(lambda: _tree(server.pid), 30, "a cluster process to start")
+        time.sleep(0.3)  # a moment into the cluster's start
         children = _tree(server.pid)
         assert children, "no cluster process started"
         print(f"{len(children)} children at the signal")

@@ -28,6 +28,7 @@ from model.scenario import Scenario
 from model.studies.sampling import road_seeds
 from model.timedomain.controllers import CONTROLLER_NAMES
 from model.timedomain.metrics import METRIC_KEYS
+from tests.waiting import wait_until
 
 SEEDS, DURATION, SPEED, ROAD = 3, 2.0, 25.0, "D"
 ARGS = ["--road", ROAD, "--speed", str(SPEED), "--seeds", str(SEEDS), "--duration", str(DURATION)]
@@ -185,9 +186,17 @@ def test_ctrl_c_cancels_the_table_and_exits_130_without_a_traceback(tmp_path: Pa
         proc = subprocess.Popen(
             [*args, "--out", str(tmp_path / "out")], stderr=err, start_new_session=True
         )
-        deadline = time.monotonic() + 300
-        while time.monotonic() < deadline and not re.search(r"\d+/\d+", err_path.read_text()):
-            time.sleep(0.2)  # until the progress bar shows the runs
+        try:
+            wait_until(
+                lambda: re.search(r"\d+/\d+", err_path.read_text()),
+                300,
+                "the progress bar to show the runs",
+                interval_s=0.2,
+            )
+        except AssertionError as exc:  # never leave the table running
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(timeout=60)
+            raise AssertionError(f"{exc}\n{err_path.read_text()}") from None
         os.killpg(proc.pid, signal.SIGINT)
         t0 = time.monotonic()
         code = proc.wait(timeout=60)

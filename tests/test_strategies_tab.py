@@ -26,6 +26,7 @@ from model.params import SuspensionParams
 from model.scenario import Scenario
 from model.studies.strategy_table import PASSIVE_CURVE, STRATEGY
 from tests.server_harness import HeadlessTab, free_port
+from tests.waiting import wait_until
 
 pytestmark = pytest.mark.slow
 
@@ -67,10 +68,7 @@ def tab(server: viser.ViserServer) -> Iterator[tuple[StrategiesTab, Page]]:
 
 
 def _wait_done(tab: StrategiesTab, timeout_s: float = 120.0) -> None:
-    deadline = time.monotonic() + timeout_s
-    while tab.job.running and time.monotonic() < deadline:
-        time.sleep(0.05)
-    assert not tab.job.running, "the table did not finish"
+    wait_until(lambda: not tab.job.running, timeout_s, "the table's end", interval_s=0.05)
 
 
 def _figure(tab: StrategiesTab) -> dict[str, Any]:
@@ -139,10 +137,13 @@ def test_stale_after_a_settings_change_and_not_after_a_law_change(
     assert not strategies.stale() and strategies.handles.stale.content == ""
     faster = CURRENT.replace(params=CURRENT.params.replace(speed=25.0))
     page.state = dataclasses.replace(page.state, inputs=faster)
-    deadline = time.monotonic() + 10  # the watcher follows the state by itself (every 0.25 s)
-    while "stale" not in strategies.handles.stale.content and time.monotonic() < deadline:
-        time.sleep(0.05)
-    assert strategies.stale() and "stale" in strategies.handles.stale.content
+    wait_until(  # the watcher follows the state by itself (every 0.25 s)
+        lambda: "stale" in strategies.handles.stale.content,
+        10,
+        "the stale mark",
+        interval_s=0.05,
+    )
+    assert strategies.stale()
     assert _figure(strategies)["layout"]["meta"]["stale"] is True
     page.state = dataclasses.replace(page.state, inputs=CURRENT)
     strategies.follow()
@@ -190,10 +191,12 @@ def test_cancel_stops_a_running_table(tab: tuple[StrategiesTab, Page]) -> None:
     set_value(h.seeds, 100)
     set_value(h.duration, 30.0)
     strategies.start()
-    deadline = time.monotonic() + 60
-    while strategies.result is None or strategies.result.study.n_seeds != 100:
-        assert time.monotonic() < deadline, f"no progress: {h.status.content}"
-        time.sleep(0.05)
+    wait_until(
+        lambda: strategies.result is not None and strategies.result.study.n_seeds == 100,
+        60,
+        "progress of the 100-seed table",
+        interval_s=0.05,
+    )
     strategies.cancel()
     t0 = time.monotonic()
     _wait_done(strategies, 10.0)
@@ -210,10 +213,7 @@ def test_close_stops_the_watcher_and_the_cluster(server: viser.ViserServer) -> N
     _wait_done(strategies)
     strategies.watcher.join(2)
     assert not strategies.watcher.is_alive()
-    deadline = time.monotonic() + 30
-    while strategies.job.engine is not None and time.monotonic() < deadline:
-        time.sleep(0.05)
-    assert strategies.job.engine is None
+    wait_until(lambda: strategies.job.engine is None, 30, "the engine's release", interval_s=0.05)
     if strategies.job.closing is not None:
         strategies.job.closing.join(30)
         assert not strategies.job.closing.is_alive()
@@ -233,11 +233,14 @@ def test_in_a_session_use_this_law_goes_through_the_owner_and_disconnect_closes(
             assert (inputs.controller, inputs.params.alpha) == ("hybrid", 0.5)
             assert session.model.handles.strategy.value.startswith("SAEMSS-A")
             strategies = session.strategies
-        deadline = time.monotonic() + 30
         # the server forgets the tab, then its close() closes the tab's parts: wait for both
-        while (dashboard.sessions or not strategies.job.closed) and time.monotonic() < deadline:
-            time.sleep(0.05)
+        wait_until(
+            lambda: not dashboard.sessions and strategies.job.closed,
+            30,
+            "the tab forgotten and its parts closed",
+            interval_s=0.05,
+        )
         strategies.watcher.join(10)
-        assert not strategies.watcher.is_alive() and strategies.job.closed
+        assert not strategies.watcher.is_alive()
     finally:
         dashboard.stop()
