@@ -272,3 +272,62 @@ def test_close_all_engines_waits_for_a_close_in_progress_and_can_refuse_new_ones
     assert close_all_engines(timeout_s=1) == []
     with pytest.raises(EngineError, match="shutting down"):
         Engine(workers=1).start()
+
+
+def test_a_close_during_the_start_stops_it_once_its_cluster_is_up(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A tab closed (or the server stopped) while its first study starts the cluster: the start
+    ends with its cluster, before the workers load the simulation, instead of running on."""
+    monkeypatch.setattr(engine_module, "_ENGINES", weakref.WeakSet())
+    loaded: list[bool] = []
+    monkeypatch.setattr(engine_module, "prepare_worker", lambda *a: loaded.append(True))
+    engine = Engine(workers=1)
+    started = threading.Event()
+    errors: list[BaseException] = []
+    real_cluster = engine_module.LocalCluster
+
+    def slow_cluster(*args: Any, **kwargs: Any) -> LocalCluster:
+        started.set()
+        cluster = real_cluster(*args, **kwargs)
+        closer.join(5)  # the close() has been called (and waits for the start) by now
+        return cluster
+
+    closer = threading.Thread(target=lambda: (started.wait(30), engine.close()))
+    monkeypatch.setattr(engine_module, "LocalCluster", slow_cluster)
+
+    def start() -> None:
+        try:
+            engine.start()
+        except EngineError as exc:
+            errors.append(exc)
+
+    closer.start()
+    starter = threading.Thread(target=start)
+    starter.start()
+    starter.join(60)
+    closer.join(30)
+    assert not starter.is_alive() and not closer.is_alive()
+    assert len(errors) == 1 and "closed while its cluster started" in str(errors[0]), errors
+    assert engine._cluster is None and engine._client is None and not loaded
+
+
+def test_clusters_not_closed_in_time_are_kept_from_distributeds_exit_hook(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """distributed's atexit hook closes what is left on a stopping loop (a traceback): those
+    close_all_engines could not close in time are taken off it; the others keep it."""
+    monkeypatch.setattr(engine_module, "_ENGINES", weakref.WeakSet())
+    engine = Engine(workers=1).start()
+    cluster = engine._cluster
+    assert cluster is not None and cluster.shutdown_on_close
+    release = threading.Event()
+    real_close = engine.close
+    monkeypatch.setattr(engine, "close", lambda: (release.wait(30), real_close()))
+    try:
+        left = close_all_engines(timeout_s=0.2, refuse_new=False)
+        assert left == [engine] and not cluster.shutdown_on_close
+    finally:
+        release.set()
+        real_close()
+    assert close_all_engines(timeout_s=5, refuse_new=False) == []

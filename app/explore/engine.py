@@ -40,6 +40,7 @@ from time import monotonic as time_monotonic
 from typing import Any, TypeVar
 
 from distributed import Client, LocalCluster, as_completed
+from distributed.deploy.spec import SpecCluster
 
 from app.explore.interrupts import InterruptCancels, children_ignore_sigint
 from app.explore.settings import SCHEDULER_ENV
@@ -200,6 +201,7 @@ class Engine:
         self._cancelled = threading.Event()
         self._interrupt = InterruptCancels(self.cancel)  # Ctrl-C in a ``with`` block
         self._life = threading.RLock()  # start and close, one at a time
+        self._closing = threading.Event()  # a close() waits for a start in progress
 
     # ------------------------------------------------------------------ lifecycle
     def start(self) -> Engine:
@@ -216,6 +218,7 @@ class Engine:
                 return self
             if _SHUTDOWN.is_set():
                 raise EngineError("the program is shutting down: no new cluster")
+            self._closing.clear()
             _ENGINES.add(self)
             return self._start()
 
@@ -235,6 +238,9 @@ class Engine:
                         scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
                         env=worker_environment(),
                     )
+                if self._closing.is_set():  # closed while its workers started: not a minute more
+                    self.close()
+                    raise EngineError("the engine was closed while its cluster started")
                 self._client = Client(self._cluster)
         except (OSError, ValueError, TimeoutError) as exc:
             self.close()
@@ -254,9 +260,12 @@ class Engine:
         """Cancel what is outstanding, disconnect and stop the embedded cluster.
 
         Safe from any thread and more than once: a second caller waits until the first one's
-        close is done (so a program exiting can wait for a close in progress elsewhere).
+        close is done (so a program exiting can wait for a close in progress elsewhere). A
+        :meth:`start` in progress in another thread stops as soon as its cluster is up, before
+        the workers load the simulation.
         """
         self.cancel()
+        self._closing.set()
         with self._life:
             client, cluster = self._client, self._cluster
             self._client = self._cluster = None
@@ -378,7 +387,8 @@ def close_all_engines(timeout_s: float = 8.0, refuse_new: bool = True) -> list[E
     left to the interpreter's exit is closed by distributed's own ``atexit`` hook with its
     event loop already stopping, which prints a traceback and may leave its worker processes
     behind. The engines are closed in parallel, each waiting for a close already in progress
-    in another thread (:meth:`Engine.close`), within ``timeout_s`` in all.
+    in another thread (:meth:`Engine.close`), within ``timeout_s`` in all; distributed's hook
+    is then told to skip any cluster still not closed (see :func:`_skip_exit_hook`).
     """
     if refuse_new:
         _SHUTDOWN.set()
@@ -390,7 +400,19 @@ def close_all_engines(timeout_s: float = 8.0, refuse_new: bool = True) -> list[E
     deadline = time_monotonic() + timeout_s
     for thread in closers:
         thread.join(max(deadline - time_monotonic(), 0.0))
-    return [e for e in list(_ENGINES) if e._client is not None or e._cluster is not None]
+    left = [e for e in list(_ENGINES) if e._client is not None or e._cluster is not None]
+    if left or any(thread.is_alive() for thread in closers):
+        _skip_exit_hook()
+    return left
+
+
+def _skip_exit_hook() -> None:
+    """Keep distributed's ``atexit`` hook off the clusters not closed in time (one still
+    starting its workers, say): on the interpreter's stopping event loop it prints a
+    traceback. Their worker processes are daemonic children of their nannies' process, which
+    :mod:`multiprocessing`'s own exit hook terminates."""
+    for cluster in list(SpecCluster._instances):
+        cluster.shutdown_on_close = False
 
 
 def study_setup(study: DesignSet) -> RunSetup:
