@@ -53,7 +53,7 @@ from model.paper.verdicts import (
     combine_verdicts,
     make_part,
 )
-from model.timedomain.controller_names import CONTROLLER_NAMES
+from model.timedomain.laws.registry import CONTROLLER_NAMES
 
 Z = 1.959963984540054
 T975 = {9: 2.262157163, 11: 2.200985160, 24: 2.063898562, 36: 2.028094001, 39: 2.022690901}

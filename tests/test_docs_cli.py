@@ -113,7 +113,7 @@ def test_readme_is_short_and_its_commands_exist() -> None:
 
 def test_readme_numbers_are_the_codes() -> None:
     """Every number the README's prose states, against where it comes from."""
-    from model.timedomain.controller_names import PAPER_LAWS
+    from model.timedomain.laws.registry import PAPER_LAWS
     from tests.test_architecture import MAX_LINES
 
     serve = {a.dest: a.default for a in subparsers()["serve"]._actions}

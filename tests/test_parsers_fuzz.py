@@ -33,8 +33,8 @@ from model.roads.events import EVENT_KINDS
 from model.roads.profiles import RoadProfileError, load_profile_csv
 from model.roads.spectrum import ROAD_NAMES
 from model.scenario import Scenario, ScenarioError, scenario_from_json, scenario_to_json
-from model.timedomain.controller_names import CONTROLLER_NAMES
 from model.timedomain.convergence import CAUTION_LIMIT
+from model.timedomain.laws.registry import CONTROLLER_NAMES
 
 REPO = Path(__file__).resolve().parents[1]
 FUZZ = settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])

@@ -37,7 +37,7 @@ class Configuration:
     label : str
         Its name in the claims' text (``"PEMSS"``, ``"α = 0.2"``, ``"B"``, …).
     controller : str
-        A name of :data:`model.timedomain.controller_names.CONTROLLER_NAMES`.
+        A name of :data:`model.timedomain.laws.registry.CONTROLLER_NAMES`.
     changes : tuple of (str, float)
         Parameters set on the paper's (``SuspensionParams`` fields, SI units).
     """

@@ -21,13 +21,22 @@ import numpy as np
 from numba import njit
 
 from model.params import SuspensionParams
-from model.timedomain import lqr
-from model.timedomain.controller_names import (
+from model.timedomain.laws.registry import (
     CONTROLLER_LABELS,
     CONTROLLER_NAMES,
     CONTROLLER_SHORT_LABELS,
+    LAWS,
     PAPER_LAWS,
+    add,
+    hybrid,
+    law_named,
+    lqr,
+    passive,
+    sh_add,
+    skyhook,
+    skyhook_physical,
 )
+from model.timedomain.laws.rows import body_acceleration_row
 
 __all__ = [
     "CONTROLLER_NAMES",
@@ -59,23 +68,22 @@ __all__ = [
     "law_signal",
 ]
 
-PASSIVE, HYBRID, SKYHOOK, SKYHOOK_PHYSICAL, ADD, SH_ADD, LQR = range(7)
+# The kinds, constants to the compiled code (numba freezes module globals)
+PASSIVE, HYBRID, SKYHOOK = passive.LAW.kind, hybrid.LAW.kind, skyhook.LAW.kind
+SKYHOOK_PHYSICAL, ADD, SH_ADD, LQR = (
+    skyhook_physical.LAW.kind,
+    add.LAW.kind,
+    sh_add.LAW.kind,
+    lqr.LAW.kind,
+)
 N_LAW = 12
 """Constants of a law as the compiled loop takes them: (p0, R_min, R_max, signal row of 9)."""
 # The same as a tuple (Controller.coeff_array; arrays passed around compiled code cost refcounts)
 Law = tuple[float, float, float, float, float, float, float, float, float, float, float, float]
 
-_LAW_FREE = frozenset({"f_cross", "lqr_q_tyre", "lqr_q_travel", "lqr_r_force"})
-IGNORED_PARAMS: dict[str, frozenset[str]] = {
-    "passive": frozenset({"alpha", "R_c", "R_min", "R_max"}) | _LAW_FREE,
-    "hybrid": frozenset({"R", "R_c"}) | _LAW_FREE,
-    "skyhook": frozenset({"R", "alpha"}) | _LAW_FREE,
-    "skyhook-physical": frozenset({"R", "alpha"}) | _LAW_FREE,
-    "add": frozenset({"R", "alpha", "R_c"}) | _LAW_FREE,
-    "sh-add": frozenset({"R", "alpha", "R_c"}) | (_LAW_FREE - {"f_cross"}),
-    "lqr": frozenset({"R", "alpha", "R_c", "f_cross"}),
-}
-"""Parameters each resistance law does not use: runs that differ only there are equal."""
+IGNORED_PARAMS: dict[str, frozenset[str]] = {law.name: law.ignores for law in LAWS}
+"""Parameters each resistance law does not use: runs that differ only there are equal
+(:attr:`model.timedomain.laws.spec.LawSpec.reads`)."""
 
 
 def check_law_params(name: str, params: SuspensionParams) -> None:
@@ -87,11 +95,8 @@ def check_law_params(name: str, params: SuspensionParams) -> None:
     ValueError
         For an unknown law (the allowed ones listed) or a range the law's parameters break.
     """
-    key = name.strip().lower()
-    if key not in IGNORED_PARAMS:
-        raise ValueError(f"unknown controller {name!r}; allowed: {', '.join(CONTROLLER_NAMES)}")
-    reads = set(params.as_dict()) - IGNORED_PARAMS[key]
-    params.check_coupled(reads, key)
+    law = law_named(name)
+    params.check_coupled(law.reads, law.name)
 
 
 @njit(cache=True)
@@ -228,21 +233,6 @@ def controller_resistance(kind: int, coeffs: np.ndarray, x: np.ndarray) -> float
     return lqr_resistance(signal, vs - ve, coeffs[0], coeffs[1], coeffs[2])
 
 
-def body_acceleration_row(params: SuspensionParams) -> tuple[float, ...]:
-    """Coefficients g with z̈_s = g·x, x = (z_s, z_EMD, z_u, ż_s, ż_EMD, ż_u, i, E, z_g).
-
-    From Eq. 12 and the EMD force f = −Φ i − c_e ż_sE − I_e z̈_sE solved with the 2×2 mass
-    matrix (docs/model.md §3): z̈_s = [(m_EMD + I_e) f_s + I_e f_E]/det, f_s = −k_s (z_s − z_u)
-    − Φ i − c_e ż_sE, f_E = −k_a (z_EMD − z_u) + Φ i + c_e ż_sE [1/s², 1/s, m/(s² A)].
-    """
-    p = params
-    det = p.ms * p.m_emd + p.Ie * (p.ms + p.m_emd)
-    a_s, a_e = (p.m_emd + p.Ie) / det, p.Ie / det
-    rel = a_s - a_e  # the weight of the EMD force, which acts on f_s and −f_E
-    return (-a_s * p.ks, -a_e * p.ka, a_s * p.ks + a_e * p.ka, -rel * p.ce, rel * p.ce, 0.0,
-            -rel * p.phi, 0.0, 0.0)  # fmt: skip
-
-
 @dataclass(frozen=True)
 class Controller:
     """A resistance law with its constants.
@@ -293,23 +283,6 @@ def controller_from_name(name: str, params: SuspensionParams) -> Controller:
         For an unknown name (the message lists the allowed ones), or R_min, R_max, R_c out of
         the ranges that tie them, for a law that reads them (:func:`check_law_params`).
     """
-    check_law_params(name, params)
-    key = name.strip().lower()
-    p = params
-    limits = (p.R_min, p.R_max)
-    if key == "passive":
-        return Controller("passive", PASSIVE, (p.R,))
-    if key == "hybrid":
-        return Controller("hybrid", HYBRID, (p.alpha, *limits))
-    if key == "skyhook":
-        return Controller("skyhook", SKYHOOK, (p.R_c, *limits))
-    if key == "skyhook-physical":
-        return Controller("skyhook-physical", SKYHOOK_PHYSICAL, (p.R_c, *limits))
-    if key == "add":
-        return Controller("add", ADD, (0.0, *limits, *body_acceleration_row(p)))
-    if key == "sh-add":
-        a_s = 1.0 / (2.0 * np.pi * p.f_cross)
-        return Controller("sh-add", SH_ADD, (a_s, *limits, *body_acceleration_row(p)))
-    if key == "lqr":
-        return Controller("lqr", LQR, (p.phi, *limits, *lqr.lqr_force_row(p)))
-    raise ValueError(f"unknown controller {name!r}; allowed: {', '.join(CONTROLLER_NAMES)}")
+    law = law_named(name)
+    check_law_params(law.name, params)
+    return Controller(law.name, law.kind, law.constants(params))

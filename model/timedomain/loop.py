@@ -42,6 +42,7 @@ from numpy.typing import NDArray
 
 from model.timedomain import controllers, hermite, rates, sliding, step, switching
 from model.timedomain.hermite import hermite_point
+from model.timedomain.laws.registry import LAWS
 from model.timedomain.step import (
     N_COEF,
     N_COLUMNS,
@@ -95,10 +96,12 @@ _TAU_MIN = 1e-6  # sub-steps shorter than this fraction of h are not taken
 
 
 def _helpers_stamp() -> str:
-    """SHA-256 of the sources compiled into :func:`run` besides this module's."""
+    """SHA-256 of the sources compiled into :func:`run` besides this module's, and of the
+    laws' kinds (constants of the compiled branches, set in :mod:`model.timedomain.laws`)."""
     digest = hashlib.sha256()
     for module in (step, switching, hermite, controllers, rates, sliding):
         digest.update(Path(str(module.__file__)).read_bytes())
+    digest.update(repr([(law.name, law.kind) for law in LAWS]).encode())
     return digest.hexdigest()
 
 

@@ -79,14 +79,9 @@ from model.limits import (
 from model.params import SuspensionParams
 from model.roads.profiles import RoadProfile, RoadProfileError
 from model.timedomain import loop, step
-from model.timedomain.controllers import (
-    ADD,
-    CONTROLLER_NAMES,
-    PASSIVE,
-    SH_ADD,
-    Controller,
-    controller_from_name,
-)
+from model.timedomain.controllers import CONTROLLER_NAMES, Controller, controller_from_name
+from model.timedomain.laws.add import ACCELERATION_LAW_COIL_FRACTION
+from model.timedomain.laws.registry import LAWS
 
 __all__ = [
     "IntegratorCounts",
@@ -104,9 +99,6 @@ __all__ = [
 DEFAULT_TIME_STEP_S = 2e-4
 # Switches located per step at most; past that (sliding, chattering) the state is held.
 MAX_SWITCHES_PER_STEP = 8
-ACCELERATION_LAW_COIL_FRACTION = 0.5
-"""The step of ADD and SH-ADD as a fraction of the coil time constant L_i/R_max (module
-docstring)."""
 
 
 @dataclass(frozen=True)
@@ -273,8 +265,9 @@ def default_time_step(params: SuspensionParams, controller: Controller) -> float
 
     2e-4 s, shortened where the parameters are stiffer than the paper's: to 1/ω and 1.5/λ of
     the fastest oscillation and damping rate (accuracy and stability of the RK4 part), and, for
-    switching controllers, to the coil time constant L_i/R_max — for ADD and SH-ADD to
-    :data:`ACCELERATION_LAW_COIL_FRACTION` of it, not below :data:`MIN_TIME_STEP_S` (see the
+    switching controllers, to the coil time constant L_i/R_max times the law's
+    :attr:`~model.timedomain.laws.spec.LawSpec.coil_fraction` (ADD and SH-ADD:
+    :data:`ACCELERATION_LAW_COIL_FRACTION`), not below :data:`MIN_TIME_STEP_S` (see the
     module docstring).
 
     Raises
@@ -282,14 +275,14 @@ def default_time_step(params: SuspensionParams, controller: Controller) -> float
     ValueError
         If that step would be below :data:`MIN_TIME_STEP_S` (parameters too stiff to simulate).
     """
-    switching = controller.kind != PASSIVE
-    omega, damping = _fastest_rates(params, params.R_min if switching else params.R)
+    law = LAWS[controller.kind]
+    omega, damping = _fastest_rates(params, params.R_min if law.switches else params.R)
     h = min(DEFAULT_TIME_STEP_S, 1.0 / omega, 1.5 / damping)
-    if switching:
+    if law.switches:
         coil = params.Li / params.R_max
         h = min(h, coil)
-        if controller.kind in (ADD, SH_ADD):
-            h = min(h, max(ACCELERATION_LAW_COIL_FRACTION * coil, MIN_TIME_STEP_S))
+        if law.coil_fraction < 1.0:
+            h = min(h, max(law.coil_fraction * coil, MIN_TIME_STEP_S))
     if h < MIN_TIME_STEP_S:
         raise ValueError(
             f"these parameters are too stiff to simulate: they need a time step of {h:.2g} s, "

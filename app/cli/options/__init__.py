@@ -6,7 +6,7 @@ they import only light modules: the standard library, :mod:`app.cli.arguments` a
 that load neither numba nor SciPy's ``signal`` and ``stats`` nor ``control``, nor Dask,
 distributed, pymoo, viser, plotly, matplotlib or tqdm (``tests/test_cli_startup.py`` checks).
 Constants the help texts quote live in such modules: :mod:`model.defaults`,
-:mod:`model.timedomain.controller_names`, :mod:`model.paper.plan`, :mod:`app.explore.settings`,
+:mod:`model.timedomain.laws.registry`, :mod:`model.paper.plan`, :mod:`app.explore.settings`,
 :mod:`model.params`, :mod:`model.roads.spectrum`, … A constant that lives in a heavy module is
 moved to a light one, which the heavy module imports. What runs a command lives in its handler
 module, ``app/cli/<command>.py``; see :mod:`app.cli.commands`.

@@ -17,7 +17,7 @@ from model.limits import (
 from model.roads.spectrum import ROAD_NAMES
 from model.studies.inputs import DEFAULT_STUDY_DURATION_S, SAMPLERS
 from model.studies.objectives import DEFAULT_OBJECTIVES, OBJECTIVE_METRICS, objectives_text
-from model.timedomain.controller_names import CONTROLLER_NAMES
+from model.timedomain.laws.registry import CONTROLLER_NAMES
 
 __all__ = ["register", "add_engine_options"]
 

@@ -8,8 +8,8 @@ from app.cli import arguments
 from model.defaults import DEFAULT_DURATION_S, SYNTHESISED_SETTLE_S
 from model.roads.events import EVENT_KINDS
 from model.roads.spectrum import ROAD_NAMES
-from model.timedomain.controller_names import CONTROLLER_LABELS, CONTROLLER_NAMES
 from model.timedomain.convergence import CAUTION_LIMIT
+from model.timedomain.laws.registry import CONTROLLER_LABELS, CONTROLLER_NAMES
 from model.timedomain.timeseries import OUT_COLUMNS
 
 __all__ = ["register"]

@@ -17,7 +17,7 @@ from model.studies.inputs import (
     PAPER_R_OHM,
     PASSIVE_CURVE_R_OHM,
 )
-from model.timedomain.controller_names import CONTROLLER_NAMES
+from model.timedomain.laws.registry import CONTROLLER_NAMES
 
 __all__ = ["register", "RECOMMENDED_SEEDS"]
 

@@ -7,28 +7,15 @@ at most four runs, not one per law.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-
-from model.timedomain import controllers
-from model.timedomain.controllers import CONTROLLER_NAMES
+from model.timedomain.laws.registry import LAWS, law_named
 
 __all__ = ["paper_laws", "time_laws", "paper_equation"]
 
-_PAPER_EQUATIONS = {"passive": "fixed R", "hybrid": "Eq. 17–18", "skyhook": "Eq. 19 as printed"}
-
 
 def paper_laws() -> tuple[str, ...]:
-    """The paper's resistance laws (PEMSS, SAEMSS-A, SAEMSS-B as printed), in their order.
-
-    From :data:`model.timedomain.controllers.PAPER_LAWS` (law → whether it is the paper's)
-    where the model has it, else the three laws the model had from the start.
-    """
-    laws = getattr(controllers, "PAPER_LAWS", None)
-    if laws is None:
-        return tuple(n for n in CONTROLLER_NAMES if n in _PAPER_EQUATIONS)
-    if isinstance(laws, Mapping):
-        return tuple(n for n in CONTROLLER_NAMES if laws.get(n))
-    return tuple(n for n in CONTROLLER_NAMES if n in laws)
+    """The paper's resistance laws (PEMSS, SAEMSS-A, SAEMSS-B as printed), in their order
+    (:attr:`model.timedomain.laws.spec.LawSpec.paper`)."""
+    return tuple(law.name for law in LAWS if law.paper)
 
 
 def time_laws(selected: str) -> tuple[str, ...]:
@@ -40,4 +27,4 @@ def time_laws(selected: str) -> tuple[str, ...]:
 
 def paper_equation(name: str) -> str | None:
     """Where the paper gives the law ``name`` ("Eq. 19 as printed", …), or None if it does not."""
-    return _PAPER_EQUATIONS.get(name) if name in paper_laws() else None
+    return law_named(name).paper_equation or None

@@ -16,12 +16,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from app.plots import PrebuiltFigure, message_annotation
+from model.timedomain.laws.registry import LAWS
 
 __all__ = [
     "FREQ_RANGE_HZ",
     "H_COLORS",
     "STRATEGY_COLORS",
-    "OTHER_STRATEGY_COLOR",
     "GHOST_COLOR",
     "base_layout",
     "log_x",
@@ -36,17 +36,9 @@ FREQ_RANGE_HZ = (0.1, 100.0)
 H_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c")
 """Colours of H1 (body acceleration), H2 (suspension travel), H3 (tyre deflection), and of
 the PSDs of the same quantities."""
-STRATEGY_COLORS = {
-    "passive": "#7f7f7f",
-    "hybrid": "#1f77b4",
-    "skyhook": "#d62728",
-    "skyhook-physical": "#9467bd",
-    "add": "#8c564b",
-    "sh-add": "#e377c2",
-    "lqr": "#17becf",
-}
-"""Colour of each law's curves (a law without one is drawn in :data:`OTHER_STRATEGY_COLOR`)."""
-OTHER_STRATEGY_COLOR = "#bcbd22"
+STRATEGY_COLORS: dict[str, str] = {law.name: law.colour for law in LAWS}
+"""Colour of each law's curves, from the law's module
+(:attr:`~model.timedomain.laws.spec.LawSpec.colour`)."""
 GHOST_COLOR = "rgba(120, 120, 120, 0.45)"
 """Grey of the pinned reference's curves, drawn under the current ones."""
 

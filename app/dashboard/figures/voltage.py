@@ -18,7 +18,6 @@ from numpy.typing import NDArray
 from app.dashboard.compute.pipeline import TimeOutputs
 from app.dashboard.figures.plot_style import (
     GHOST_COLOR,
-    OTHER_STRATEGY_COLOR,
     STRATEGY_COLORS,
     base_layout,
     figure,
@@ -75,7 +74,7 @@ def voltage_figure(
         t, e = _decimate(run.series.time_s, run.series.capacitor_v)
         selected = name == time.selected
         label = CONTROLLER_SHORT_LABELS[name] + (" (animated)" if selected else "")
-        color = STRATEGY_COLORS.get(name, OTHER_STRATEGY_COLOR)
+        color = STRATEGY_COLORS[name]
         line = {"color": color, "width": 2.6 if selected else 1.3}
         data.append(line_trace(t, e, label, ("x", "y"), line=line, hovertemplate="%{y:.3f} V"))
     layout = stamped(VOLTAGE_LAYOUT, gen)
