@@ -9,6 +9,7 @@ the real one.
 from __future__ import annotations
 
 import base64
+import dataclasses
 from typing import Any
 
 import numpy as np
@@ -17,7 +18,16 @@ import pytest
 from app.dashboard.compute.cache import TimeCache
 from app.dashboard.compute.comparison import PinRoads
 from app.dashboard.compute.pipeline import compute_frequency, compute_time, verify_time
-from app.dashboard.spine.plan import CHEAP, Update, content_of, initial_shown, plan, shown_after
+from app.dashboard.sidetabs.strategies_view import table_key
+from app.dashboard.spine.plan import (
+    CHEAP,
+    STRATEGIES,
+    Update,
+    content_of,
+    initial_shown,
+    plan,
+    shown_after,
+)
 from app.dashboard.state.owner import TabOwner
 from app.dashboard.state.tab import (
     NOTHING_TO_PIN,
@@ -33,12 +43,16 @@ from app.dashboard.state.tab import (
     animation_at,
     landed_checks,
     landed_frequency,
+    landed_table,
     landed_time,
     reduce,
     released_spectra,
 )
 from model.params import SuspensionParams
 from model.scenario import Scenario
+from model.studies.results import summarise
+from model.studies.runs import plan_runs
+from model.studies.strategy_table import StrategyTable
 
 DURATION_S = 3.0
 
@@ -284,3 +298,46 @@ def test_cheap_elements_are_planned_alone_when_asked() -> None:
     tab._land(landed_frequency(tab.state, 1, compute_frequency(_scenario())))
     assert {u.element for u in plan(tab.page.shown, tab.state, CHEAP)} <= CHEAP
     assert {"bode", "psd"} <= {u.element for u in plan(tab.page.shown, tab.state)}
+
+
+# ----------------------------------------------------------------------------- Strategies tab
+def _empty_table(road: str = "C", **params: float) -> Any:
+    """A table of no finished run (what lands first): enough for the plan's keys."""
+    table = StrategyTable(road=road, base=SuspensionParams().replace(**params), n_seeds=2,
+                          duration_s=2.0)  # fmt: skip
+    designs = table.designs()
+    return summarise(table, designs, plan_runs(designs, table.road_seeds()), {})
+
+
+def test_the_strategies_element_follows_the_table_the_ring_and_the_stale_mark() -> None:
+    current = _scenario("skyhook", "C")
+    result = _empty_table("C")
+    state = TabState(inputs=current, time_scenario=current)
+    page = Page()
+    assert "strategies" not in {u.element for u in plan(page.shown, state)}  # no table yet
+    landed = landed_table(state, result, 1, table_key("C", current.params))
+    assert landed is not None and landed.table is not None and landed.table.number == 1
+    (update,) = plan(page.shown, landed, STRATEGIES)
+    names = [e.name for e in result.study.entries()]
+    assert update.element == "strategies" and update.key[0] == 1 and update.key[2] is False
+    assert names[update.key[1]] == "skyhook"  # the animated run's entry is ringed
+    page.shown = shown_after(page.shown, [update])
+    assert plan(page.shown, landed, STRATEGIES) == []  # nothing changed: nothing resent
+    fresh = Page()  # the cheap refresh never plans it, even unsent
+    assert "strategies" not in {u.element for u in plan(fresh.shown, landed, CHEAP)}
+    # a law change is not stale (the table holds every law), a speed change is
+    other_law = dataclasses.replace(landed, inputs=current.replace(controller="lqr"))
+    assert plan(page.shown, other_law, STRATEGIES) == []
+    faster = current.replace(params=current.params.replace(speed=25.0))
+    (stale,) = plan(page.shown, dataclasses.replace(landed, inputs=faster), STRATEGIES)
+    assert stale.key[2] is True
+    # the ring follows the animated run
+    hybrid = current.replace(controller="hybrid", params=current.params.replace(alpha=0.5))
+    (ring,) = plan(page.shown, dataclasses.replace(landed, time_scenario=hybrid), STRATEGIES)
+    assert names[ring.key[1]] == "hybrid:alpha=0.5" and ring.key[2] is False
+    # a newer snapshot is resent; one of an older run does not land
+    again = landed_table(landed, result, 1, table_key("C", current.params))
+    assert again is not None and again.table is not None and again.table.number == 2
+    assert plan(page.shown, again, STRATEGIES)[0].key[0] == 2
+    newer = landed_table(landed, result, 2, table_key("C", current.params))
+    assert newer is not None and landed_table(newer, result, 1, "old") is None

@@ -2,14 +2,17 @@
 process, driven through its handles (no browser): a table for the tab's settings, its picture
 (every strategy, the passive curve, the animated entry ringed), the stale mark, "Use this law",
 cancel and close; and in a whole session (a dashboard server, a headless tab), "Use this law"
-as one intent of the owner and the tab closed on disconnect."""
+as one intent of the owner, the table landing in the tab's state and its stale mark following a
+change of the inputs through the page's plan (no thread watches the state), and the tab closed
+on disconnect."""
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Hashable, Iterator
 from typing import Any
 
 import pytest
@@ -18,13 +21,14 @@ import viser
 from app.cli.main import build_parser
 from app.cli.strategies import table_from_args
 from app.dashboard.panels.specs import set_value
-from app.dashboard.sidetabs.strategies import StrategiesTab
+from app.dashboard.sidetabs.strategies import StrategiesHandles, StrategiesTab, show_table
 from app.dashboard.sidetabs.strategies_view import animated_row, cli_command, table_key
+from app.dashboard.spine.plan import STRATEGIES, content_of, plan, shown_after
 from app.dashboard.spine.server import DashboardServer
-from app.dashboard.state.tab import TabState
+from app.dashboard.state.tab import TabState, landed_table
 from model.params import SuspensionParams
 from model.scenario import Scenario
-from model.studies.strategy_table import PASSIVE_CURVE, STRATEGY
+from model.studies.strategy_table import PASSIVE_CURVE, STRATEGY, TableResult
 from tests.server_harness import HeadlessTab, free_port
 from tests.waiting import wait_until
 
@@ -34,16 +38,36 @@ CURRENT = Scenario(SuspensionParams().replace(speed=15.0, ms=300.0), "skyhook", 
 
 
 class Page:
-    """The tab's state as the tab reads it, the scenarios applied and the messages reported."""
+    """The tab's state as the tab reads it, the scenarios applied and the messages reported;
+    the table landing in the state and the page's plan writing it, as a session does."""
 
     def __init__(self) -> None:
         self.state = TabState(inputs=CURRENT, time_scenario=CURRENT)
         self.applied: list[Scenario] = []
         self.reports: list[str] = []
+        self.handles: StrategiesHandles | None = None
+        self._shown: dict[str, Hashable] = {}
+        self._lock = threading.Lock()
 
     def apply(self, scenario: Scenario) -> None:
         self.applied.append(scenario)  # the owner's state follows, as SetInputs does
         self.state = dataclasses.replace(self.state, inputs=scenario, time_scenario=scenario)
+
+    def land(self, result: TableResult, run: int, key: Hashable) -> None:
+        with self._lock:
+            new = landed_table(self.state, result, run, key)
+            if new is not None:
+                self.state = new
+        self.refresh()
+
+    def refresh(self) -> None:
+        """What the session's page does on a new state: send what the plan says changed."""
+        assert self.handles is not None
+        with self._lock:
+            updates = plan(self._shown, self.state, STRATEGIES)
+            for update in updates:
+                show_table(self.handles, content_of(update))
+            self._shown = shown_after(self._shown, updates)
 
 
 @pytest.fixture(scope="module")
@@ -54,7 +78,9 @@ def server() -> Iterator[viser.ViserServer]:
 
 
 def _tab(server: viser.ViserServer, page: Page) -> StrategiesTab:
-    return StrategiesTab(server.gui, lambda: page.state, page.apply, page.reports.append)
+    tab = StrategiesTab(server.gui, lambda: page.state, page.apply, page.reports.append, page.land)
+    page.handles = tab.handles
+    return tab
 
 
 @pytest.fixture(scope="module")
@@ -87,7 +113,7 @@ def computed(tab: tuple[StrategiesTab, Page]) -> tuple[StrategiesTab, Page]:
     here unless an earlier test left one: each test also passes alone or on its own worker."""
     strategies, page = tab
     page.state = dataclasses.replace(page.state, inputs=CURRENT, time_scenario=CURRENT)
-    strategies.follow()
+    page.refresh()
     result = strategies.result
     if result is None or not result.complete or result.study.n_seeds != 2 or strategies.stale():
         _start_small_table(strategies)
@@ -133,20 +159,15 @@ def test_stale_after_a_settings_change_and_not_after_a_law_change(
     strategies, page = computed
     assert strategies.result is not None
     page.state = dataclasses.replace(page.state, inputs=CURRENT.replace(controller="lqr"))
-    strategies.follow()
+    page.refresh()
     assert not strategies.stale() and strategies.handles.stale.content == ""
     faster = CURRENT.replace(params=CURRENT.params.replace(speed=25.0))
     page.state = dataclasses.replace(page.state, inputs=faster)
-    wait_until(  # the watcher follows the state by itself (every 0.25 s)
-        lambda: "stale" in strategies.handles.stale.content,
-        10,
-        "the stale mark",
-        interval_s=0.05,
-    )
-    assert strategies.stale()
+    page.refresh()
+    assert strategies.stale() and "stale" in strategies.handles.stale.content
     assert _figure(strategies)["layout"]["meta"]["stale"] is True
     page.state = dataclasses.replace(page.state, inputs=CURRENT)
-    strategies.follow()
+    page.refresh()
     assert not strategies.stale() and strategies.handles.stale.content == ""
     assert table_key("D", CURRENT.params) != table_key("C", CURRENT.params)
     assert table_key("D", CURRENT.params) == table_key("D", CURRENT.params.replace(alpha=0.9))
@@ -163,7 +184,7 @@ def test_use_this_law_sets_the_strategy_and_the_ring_follows(
     scenario = page.applied[-1]
     assert (scenario.controller, scenario.params.alpha, scenario.road) == ("hybrid", 0.5, "D")
     assert scenario.params.ms == 300.0 and "SAEMSS-A" in h.law_info.content
-    strategies.follow()
+    page.refresh()
     meta = _figure(strategies)["layout"]["meta"]
     assert meta["animated"] == "hybrid:alpha=0.5" and meta["stale"] is False
     strategies.use_law("passive")
@@ -205,14 +226,13 @@ def test_cancel_stops_a_running_table(tab: tuple[StrategiesTab, Page]) -> None:
     assert strategies.result is not None and not strategies.result.complete
 
 
-def test_close_stops_the_watcher_and_the_cluster(server: viser.ViserServer) -> None:
+def test_close_stops_the_cluster(server: viser.ViserServer) -> None:
     page = Page()
     strategies = _tab(server, page)
+    assert not [t for t in threading.enumerate() if t.name == "strategies-watch"]  # none watches
     _start_small_table(strategies)
     strategies.close()  # while the table starts its cluster
     _wait_done(strategies)
-    strategies.watcher.join(2)
-    assert not strategies.watcher.is_alive()
     wait_until(lambda: strategies.job.engine is None, 30, "the engine's release", interval_s=0.05)
     if strategies.job.closing is not None:
         strategies.job.closing.join(30)
@@ -233,6 +253,23 @@ def test_in_a_session_use_this_law_goes_through_the_owner_and_disconnect_closes(
             assert (inputs.controller, inputs.params.alpha) == ("hybrid", 0.5)
             assert session.model.handles.strategy.value.startswith("SAEMSS-A")
             strategies = session.strategies
+            headless.wait_status("up to date", after=gen, timeout_s=120)
+            _start_small_table(strategies)
+            _wait_done(strategies)
+            table = session.state.table  # landed in the tab's state, through its owner
+            assert table is not None and table.result.complete, strategies.handles.status.content
+            meta = _figure(strategies)["layout"]["meta"]
+            assert (meta["gen"], meta["stale"], meta["animated"]) == (1, False, "hybrid:alpha=0.5")
+            assert strategies.handles.stale.content == ""
+            faster = session.state.inputs
+            assert faster is not None
+            session.apply(faster.replace(params=faster.params.replace(speed=25.0)))
+            wait_until(  # the page's worker sends it from the new state: nothing polls
+                lambda: "stale" in strategies.handles.stale.content,
+                60,
+                "the stale mark after a speed change",
+            )
+            assert _figure(strategies)["layout"]["meta"]["stale"] is True
         # the server forgets the tab, then its close() closes the tab's parts: wait for both
         wait_until(
             lambda: not dashboard.sessions and strategies.job.closed,
@@ -240,7 +277,7 @@ def test_in_a_session_use_this_law_goes_through_the_owner_and_disconnect_closes(
             "the tab forgotten and its parts closed",
             interval_s=0.05,
         )
-        strategies.watcher.join(10)
-        assert not strategies.watcher.is_alive()
+        # close() drops the tab's results, the table too, as its last step
+        wait_until(lambda: session.state.table is None, 30, "the table dropped with the tab")
     finally:
         dashboard.stop()

@@ -15,8 +15,11 @@ law" sets the model panel's strategy (and the entry's settings: α of a hybrid e
 passive one) through ``apply``, the same path as a loaded scenario: one ``SetInputs`` intent
 for the tab's owner.
 
-A small watcher thread of the tab reads the owner's state a few times a second and updates the
-stale mark and the ring when they change (cheap: two comparisons, a figure only on a change).
+The table lands in the tab's state (``land``: :func:`app.dashboard.state.tab.landed_table`,
+through the tab's owner) as each batch of runs finishes; the picture, the stale mark and the
+rows are then written as the main tab's elements are, by the page from the state
+(:func:`app.dashboard.spine.plan.plan`): on a landed snapshot, and whenever the inputs or the
+animated run change the stale mark or the ring — no thread of its own watches the state.
 
 The plot's ``layout.meta`` is ``{"kind": "strategy-table", "entries": …, "gen": …, "done": …,
 "total": …, "animated": entry name or None, "stale": …}`` for the browser tests.
@@ -24,10 +27,8 @@ The plot's ``layout.meta`` is ``{"kind": "strategy-table", "entries": …, "gen"
 
 from __future__ import annotations
 
-import threading
 from collections.abc import Callable, Hashable
 from dataclasses import dataclass
-from typing import Any
 
 import viser
 from viser import Icon
@@ -36,16 +37,13 @@ from viser._gui_handles import GuiProgressBarHandle  # not exported by viser 1.1
 from app.dashboard.sidetabs.engine_job import EngineJob
 from app.dashboard.sidetabs.strategies_view import (
     STRATEGY_ENTRIES,
-    animated_row,
     cli_command,
-    panel_layout,
-    rows_markdown,
     table_key,
     table_meta,
+    table_view,
 )
 from app.dashboard.sidetabs.study_run import RunControls, RunWords, StudyRun
 from app.dashboard.state.tab import TabState
-from app.explore.strategy_figure import strategy_table_spec
 from app.plots import PrebuiltFigure, placeholder_figure
 from model.scenario import Scenario
 from model.studies.inputs import MIN_TABLE_SEEDS, StudyError
@@ -55,6 +53,7 @@ __all__ = [
     "StrategiesTab",
     "StrategiesHandles",
     "build_strategies_handles",
+    "show_table",
     "WORKERS",
     "DEFAULT_SEEDS",
     "DEFAULT_DURATION_S",
@@ -74,7 +73,6 @@ MAX_TAB_DURATION_S = 60.0
 """The tab's bounds (the table's own checks and the study limits of :mod:`model.limits`
 apply inside them)."""
 ROOT_SEED = 0
-_FOLLOW_S = 0.25  # the watcher's period
 
 
 @dataclass(frozen=True)
@@ -126,6 +124,12 @@ def build_strategies_handles(gui: viser.GuiApi) -> StrategiesHandles:
                              use, law_info, rows)  # fmt: skip
 
 
+def show_table(handles: StrategiesHandles, contents: tuple[PrebuiltFigure, str, str]) -> None:
+    """Write a table's picture, stale mark and rows
+    (:func:`app.dashboard.sidetabs.strategies_view.table_contents`) into the tab."""
+    handles.plot.figure, handles.stale.content, handles.rows.content = contents
+
+
 class StrategiesTab:
     """The Strategies tab of one browser tab (build it inside the tab's ``with`` block).
 
@@ -139,6 +143,10 @@ class StrategiesTab:
         Sets the tab's controls to a scenario (raises ``ValueError`` if it does not fit).
     report : callable
         Shows an error message in the page.
+    land : callable
+        ``land(result, run, key)``: a snapshot of the table of run ``run``, computed for the
+        inputs of ``key`` (:func:`~app.dashboard.sidetabs.strategies_view.table_key`), lands
+        in the tab's state and the page shows it.
     """
 
     def __init__(
@@ -147,15 +155,10 @@ class StrategiesTab:
         state: Callable[[], TabState],
         apply: Callable[[Scenario], None],
         report: Callable[[str], None],
+        land: Callable[[TableResult, int, Hashable], None],
     ) -> None:
-        self._state, self._apply, self._report = state, apply, report
+        self._state, self._apply, self._report, self._land = state, apply, report, land
         self.job = EngineJob("strategy-table", WORKERS)
-        self._plot_lock = threading.Lock()
-        self._stop = threading.Event()
-        self.result: TableResult | None = None
-        self._key: Hashable = None  # table_key of the result's table
-        self._shown: tuple[Any, ...] = ()
-        self._gen_shown = 0
         self.handles = h = build_strategies_handles(gui)
         words = RunWords("table", "strategy table",
                          "the picture keeps the entries that finished", counted=True)  # fmt: skip
@@ -164,8 +167,12 @@ class StrategiesTab:
         h.run.on_click(lambda _e: self.start())
         h.cancel.on_click(lambda _e: self.cancel())
         h.use.on_click(lambda _e: self.use_law(str(h.law.value)))
-        self.watcher = threading.Thread(target=self._watch, name="strategies-watch", daemon=True)
-        self.watcher.start()
+
+    @property
+    def result(self) -> TableResult | None:
+        """The table the tab shows (the last snapshot landed), or None."""
+        shown = self._state().table
+        return None if shown is None else shown.result
 
     # ------------------------------------------------------------------ reading the inputs
     def table(self) -> StrategyTable:
@@ -187,10 +194,8 @@ class StrategiesTab:
     def stale(self) -> bool:
         """Whether the tab's road or a parameter the table depends on changed since the
         table shown was defined (False without a table)."""
-        inputs = self._state().inputs
-        if self.result is None or inputs is None:
-            return self.result is not None
-        return table_key(inputs.road, inputs.params) != self._key
+        view = table_view(self._state())
+        return view is not None and view[2]
 
     # ------------------------------------------------------------------ running a table
     def start(self) -> None:
@@ -221,40 +226,8 @@ class StrategiesTab:
 
     # ------------------------------------------------------------------ the picture
     def _show(self, result: TableResult, gen: int) -> None:
-        if self.job.closed:
-            return
-        key = table_key(result.study.road, result.study.base)
-        with self._plot_lock:
-            self.result, self._key, self._gen_shown = result, key, gen
-        self.follow()
-
-    def follow(self) -> None:
-        """Bring the stale mark, the ring and the rows up to date with the tab's state (the
-        watcher calls it; cheap unless something changed)."""
-        with self._plot_lock:
-            result = self.result
-            if result is None or self.job.closed:
-                return
-            stale = self.stale()
-            animated = animated_row(result, self._state().time_scenario)
-            shown = (id(result), animated, stale)
-            if shown == self._shown:
-                return
-            self._shown = shown
-            spec = strategy_table_spec(result, animated)
-            layout = panel_layout(spec["layout"], result)
-            layout["meta"] = table_meta(self._gen_shown, result, animated, stale)
-            h = self.handles
-            h.plot.figure = PrebuiltFigure({**spec, "layout": layout})
-            h.stale.content = (
-                "**⚠ stale:** the tab's road or parameters changed since this table was "
-                "computed; run it again for the current settings." if stale else ""
-            )  # fmt: skip
-            h.rows.content = rows_markdown(result, animated)
-
-    def _watch(self) -> None:
-        while not self._stop.wait(_FOLLOW_S):
-            self.follow()
+        if not self.job.closed:
+            self._land(result, gen, table_key(result.study.road, result.study.base))
 
     # ------------------------------------------------------------------ using a law
     def use_law(self, name: str) -> None:
@@ -275,6 +248,5 @@ class StrategiesTab:
 
     # ------------------------------------------------------------------ lifecycle
     def close(self) -> None:
-        """Stop the table and the watcher and close the cluster (on disconnect; no block)."""
-        self._stop.set()
+        """Stop the table and close the cluster (on disconnect; does not block)."""
         self.job.close()

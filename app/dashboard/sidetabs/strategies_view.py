@@ -4,7 +4,9 @@
 :func:`animated_row` — the table's entry a scenario runs (ringed in the picture);
 :func:`panel_layout` — the picture's layout for the narrow panel; :func:`rows_markdown` — the
 table's strategy rows, each naming the model it simulates; :func:`cli_command` — the
-``emd-lab strategies`` command of a table; :func:`table_meta` — the plot's ``layout.meta``.
+``emd-lab strategies`` command of a table; :func:`table_meta` — the plot's ``layout.meta``;
+:func:`table_view` and :func:`table_contents` — what the tab's state makes the tab show (the
+page sends it through :func:`app.dashboard.spine.plan.plan`, as the main tab's elements).
 """
 
 from __future__ import annotations
@@ -13,7 +15,14 @@ import math
 from collections.abc import Hashable
 from typing import Any
 
-from app.explore.strategy_figure import COMFORT_KEY, ENERGY_KEY, ROAD_HOLDING_KEY
+from app.dashboard.state.tab import TableShown, TabState
+from app.explore.strategy_figure import (
+    COMFORT_KEY,
+    ENERGY_KEY,
+    ROAD_HOLDING_KEY,
+    strategy_table_spec,
+)
+from app.plots import PrebuiltFigure
 from model.params import SuspensionParams
 from model.scenario import Scenario
 from model.studies.inputs import MIN_TABLE_SEEDS
@@ -29,6 +38,8 @@ __all__ = [
     "rows_markdown",
     "panel_layout",
     "cli_command",
+    "table_view",
+    "table_contents",
 ]
 
 TABLE_ENTRIES = StrategyTable(n_seeds=MIN_TABLE_SEEDS).entries()  # every table's, in order
@@ -133,3 +144,29 @@ def cli_command(table: StrategyTable) -> str:
         f"{table.n_seeds} --seed {table.root_seed} --duration {table.duration_s:g} "
         f"--points {table.passive_points} --out DIR"
     )
+
+
+def table_view(state: TabState) -> tuple[TableShown, int | None, bool] | None:
+    """The table the state holds, its entry ringed (the landed run's law and settings) and
+    whether the tab's inputs changed a thing the table depends on since; None without one."""
+    shown = state.table
+    if shown is None:
+        return None
+    inputs = state.inputs
+    stale = inputs is None or table_key(inputs.road, inputs.params) != shown.key
+    return shown, animated_row(shown.result, state.time_scenario), stale
+
+
+def table_contents(
+    shown: TableShown, animated: int | None, stale: bool
+) -> tuple[PrebuiltFigure, str, str]:
+    """(the picture, the stale mark, the rows) of the table ``shown``."""
+    result = shown.result
+    spec = strategy_table_spec(result, animated)
+    layout = panel_layout(spec["layout"], result)
+    layout["meta"] = table_meta(shown.run, result, animated, stale)
+    mark = (
+        "**⚠ stale:** the tab's road or parameters changed since this table was computed; "
+        "run it again for the current settings." if stale else ""
+    )  # fmt: skip
+    return PrebuiltFigure({**spec, "layout": layout}), mark, rows_markdown(result, animated)

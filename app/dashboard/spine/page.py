@@ -7,8 +7,10 @@ browser draws a batch's plots only after it has rendered every element the batch
 markdown table is a React render of its own), and a batch that touches the 3D scene waits for
 the next animation frame, while a batch of GUI messages only is applied at once. The tab's
 worker refreshes everything; other threads (callbacks, the animator) refresh the cheap elements
-only (:data:`app.dashboard.spine.plan.CHEAP`). :class:`Cars` holds the 3D view: the car of the
-tab's run and, with a pin, the pinned design's beside it, drawn by the animator from one clock.
+only (:data:`app.dashboard.spine.plan.CHEAP`), the Strategies tab's thread its table
+(:data:`app.dashboard.spine.plan.STRATEGIES`) as a snapshot lands. :class:`Cars` holds the 3D
+view: the car of the tab's run and, with a pin, the pinned design's beside it, drawn by the
+animator from one clock.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from viser import Icon
 
 from app.dashboard.panels.specs import set_value
 from app.dashboard.scene.cars import Cars
+from app.dashboard.sidetabs.strategies import StrategiesHandles, show_table
 from app.dashboard.spine.plan import CHEAP, Update, content_of, plan, shown_after
 from app.dashboard.state.owner import TabOwner
 
@@ -49,6 +52,7 @@ class PageHandles:
     play: viser.GuiButtonHandle
     clear_pin: viser.GuiButtonHandle
     pin_info: viser.GuiMarkdownHandle
+    strategies: StrategiesHandles
 
 
 class PageWriter:
@@ -83,13 +87,14 @@ class PageWriter:
         self.history: deque[tuple[int, int, tuple[str, ...]]] = deque(maxlen=_HISTORY)
         """(request, stage, elements sent) of the last refreshes that sent something."""
 
-    def refresh(self, cheap_only: bool = False) -> list[Update]:
-        """Send what the newest state changes; ``cheap_only``: the cheap elements only."""
+    def refresh(self, cheap_only: bool = False, only: frozenset[str] | None = None) -> list[Update]:
+        """Send what the newest state changes; ``cheap_only``: the cheap elements only;
+        ``only``: those elements only."""
         with self._lock:
             if self._closed:
                 return []
             state = self._owner.state
-            updates = plan(self._shown, state, CHEAP if cheap_only else None)
+            updates = plan(self._shown, state, CHEAP if cheap_only else only)
             figures = [u for u in updates if u.element in _FIGURES]
             scene = [u for u in updates if u.element in _SCENE]
             others = [u for u in updates if u.element not in _FIGURES | _SCENE]
@@ -133,6 +138,8 @@ class PageWriter:
             h.play.icon = Icon.PLAYER_PAUSE if value else Icon.PLAYER_PLAY
         elif name == "clear pin":
             h.clear_pin.disabled = bool(value)
+        elif name == "strategies":
+            show_table(h.strategies, value)
         else:
             raise KeyError(f"no element {name!r} on the page")
 

@@ -8,7 +8,8 @@ Elements whose key is unchanged are not resent. A stage's elements are planned o
 state has reached that stage for its request (1: the analytic Bode/PSD curves; 2: the cars,
 E(t), the readout; 3: the run's Welch PSDs, Ĥ and the energy flow; 4: the convergence checks
 in the readout); the status, the animation's controls, the E(t) cursor and the pin's note
-follow the state at once.
+follow the state at once, the Strategies tab's table (:data:`STRATEGIES`) whenever it, the
+ringed entry or its stale mark change.
 
 The Bode and PSD figures hold an analytic part (the models' curves, the pinned design's) and
 a simulated part (Ĥ, the Welch PSDs of the run and of the pinned design). One rule decides
@@ -33,12 +34,14 @@ from app.dashboard.figures.readout import metrics_markdown
 from app.dashboard.figures.voltage import cursor_html, voltage_figure
 from app.dashboard.scene.cars import CarRun
 from app.dashboard.sidetabs.about import about_markdown
+from app.dashboard.sidetabs.strategies_view import table_contents, table_view
 from app.dashboard.state.tab import DEFAULT_EXAGGERATION, TabState
 
 __all__ = [
     "Update",
     "ELEMENTS",
     "CHEAP",
+    "STRATEGIES",
     "plan",
     "shown_after",
     "initial_shown",
@@ -174,6 +177,17 @@ def _simulated(state: TabState) -> list[Update]:
     return out
 
 
+def _strategies(state: TabState) -> list[Update]:
+    """The Strategies tab's picture, stale mark and rows, once a table has landed: resent on a
+    new snapshot of the table, a change of the ringed entry or of the stale mark."""
+    view = table_view(state)
+    if view is None:
+        return []
+    shown, animated, stale = view
+    key = (shown.number, animated, stale)
+    return [Update("strategies", 0, key, lambda: table_contents(shown, animated, stale))]
+
+
 def _cheap(state: TabState) -> list[Update]:
     """Elements that follow the state at once (small messages, any thread may send them)."""
     anim, time, pin = state.animation, state.time, state.pin
@@ -197,11 +211,15 @@ CHEAP = frozenset(
     {"status", "play", "exaggeration", "clear pin", "pin info", "cursor", "time slider"}
 )
 """Elements any thread may send: small messages, no figure or mesh."""
+STRATEGIES = frozenset({"strategies"})
+"""The Strategies tab's element (its picture, stale mark and rows), sent by the tab's worker
+and, when a snapshot of the table lands, by the table's own thread."""
 ELEMENTS = (
     *CHEAP, "bode", "psd", "cars", "pinned car", "time range", "voltage", "metrics", "about",
-    "energy",
+    "energy", *STRATEGIES,
 )  # fmt: skip
 """Every element :func:`plan` plans."""
+_MAIN = frozenset(ELEMENTS) - CHEAP - STRATEGIES
 
 
 def initial_shown(about_ready: bool) -> dict[str, Hashable]:
@@ -219,9 +237,15 @@ def plan(shown: Shown, state: TabState, only: frozenset[str] | None = None) -> l
 
     Content that is costly to build is a callable in ``Update.content`` (called once sent).
     """
-    candidates: list[Update | None] = [*_cheap(state)]
-    if only is None or not only <= CHEAP:
+
+    def wanted(names: frozenset[str]) -> bool:
+        return only is None or bool(only & names)
+
+    candidates: list[Update | None] = [*_cheap(state)] if wanted(CHEAP) else []
+    if wanted(_MAIN):
         candidates += [_bode(state, shown), _psd(state, shown), *_simulated(state)]
+    if wanted(STRATEGIES):
+        candidates += _strategies(state)
     out = [
         u
         for u in candidates

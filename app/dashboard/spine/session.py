@@ -17,7 +17,7 @@ Both threads stop, and the tab's results are dropped, on disconnect.
 from __future__ import annotations
 
 import logging
-from collections.abc import Callable
+from collections.abc import Callable, Hashable
 
 import viser
 
@@ -33,14 +33,22 @@ from app.dashboard.sidetabs.paper import PaperTab
 from app.dashboard.sidetabs.strategies import StrategiesTab
 from app.dashboard.spine.layout import build_main_panel, build_views, configure_page
 from app.dashboard.spine.page import PageHandles, PageWriter
-from app.dashboard.spine.plan import initial_shown
+from app.dashboard.spine.plan import STRATEGIES, initial_shown
 from app.dashboard.spine.stages import StagedRecompute
 from app.dashboard.spine.worker import RecomputeWorker
 from app.dashboard.state.owner import TabOwner
-from app.dashboard.state.tab import Intent, Outcome, Reject, TabState, animation_at
+from app.dashboard.state.tab import (
+    Intent,
+    Outcome,
+    Reject,
+    TabState,
+    animation_at,
+    landed_table,
+)
 from app.paper.data import PaperData
 from model.quoted_facts import ModelFacts
 from model.scenario import Scenario
+from model.studies.strategy_table import TableResult
 
 __all__ = ["ClientSession"]
 
@@ -92,14 +100,14 @@ class ClientSession:
                                       current=self.model.read)  # fmt: skip
         with views.strategies:
             self.strategies = StrategiesTab(gui, lambda: self.owner.state, self.model.apply,
-                                            self.report_notify)  # fmt: skip
+                                            self.report_notify, self._table_landed)  # fmt: skip
         self.misprint = MisprintNote(views.misprint, paper)
         self.cars = Cars(client)
         handles = PageHandles(
             status=main.status, bode=views.bode, psd=views.psd, voltage=views.voltage,
             cursor=views.cursor, energy=views.energy, metrics=views.metrics, about=views.about,
             time=self.animation.time, play=self.animation.play, clear_pin=self.pins.clear,
-            pin_info=self.pins.info,
+            pin_info=self.pins.info, strategies=self.strategies.handles,
         )  # fmt: skip
         shown = initial_shown(about_ready=shown_facts is not None)
         self.page = PageWriter(client, self.owner, handles, self.cars, shown)
@@ -144,6 +152,11 @@ class ClientSession:
         """Set every model control from ``scenario`` and recompute once (see
         :meth:`app.dashboard.panels.model_panel.ModelPanel.apply`)."""
         self.model.apply(scenario)
+
+    def _table_landed(self, result: TableResult, run: int, key: Hashable) -> None:
+        """A snapshot of the Strategies tab's table lands in the state; the page shows it."""
+        self.owner.land(lambda state, _now: landed_table(state, result, run, key))
+        self.page.refresh(only=STRATEGIES)
 
     def _animation_at(self, time_s: float) -> None:
         """The animator shows ``time_s`` [s]: the time slider and the E(t) cursor follow."""

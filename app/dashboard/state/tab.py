@@ -26,6 +26,7 @@ from app.dashboard.compute.comparison import road_of
 from app.dashboard.compute.pipeline import FrequencyOutputs, TimeOutputs, scenario_key
 from model.quoted_facts import ModelFacts
 from model.scenario import Scenario
+from model.studies.strategy_table import TableResult
 
 __all__ = [
     "RATE_OPTIONS",
@@ -35,6 +36,7 @@ __all__ = [
     "Status",
     "Pin",
     "Checks",
+    "TableShown",
     "TabState",
     "SetInputs",
     "PinDesign",
@@ -51,6 +53,7 @@ __all__ = [
     "landed_time",
     "released_spectra",
     "landed_checks",
+    "landed_table",
     "failed",
     "animation_at",
     "waiting_for_slot",
@@ -155,6 +158,20 @@ class Checks:
 
 
 @dataclass(frozen=True)
+class TableShown:
+    """The Strategies tab's table, the last snapshot of its run: ``result`` (the entries
+    finished so far), ``run`` (the tab's run number, its ``layout.meta.gen``), ``key`` (what
+    it depends on among the inputs it ran for,
+    :func:`app.dashboard.sidetabs.strategies_view.table_key`: inputs of another key make it
+    stale) and ``number`` (counts the snapshots landed: the page resends on a new one)."""
+
+    result: TableResult
+    run: int
+    key: Hashable
+    number: int
+
+
+@dataclass(frozen=True)
 class TabState:
     """Everything one browser tab shows (see the module docstring).
 
@@ -183,6 +200,8 @@ class TabState:
     busy_since, settled_at : float
         Monotonic times [s]: since when ``gen`` waits for its plots (None when they are sent),
         and when the last request's plots were sent (the animation is held in between).
+    table : TableShown or None
+        The Strategies tab's table (:func:`landed_table`), independent of the model requests.
     """
 
     gen: int = 0
@@ -196,6 +215,7 @@ class TabState:
     checks: Checks | None = None
     facts: ModelFacts | None = None
     animation: Animation = field(default_factory=Animation)
+    table: TableShown | None = None
     status: Status = field(default_factory=Status)
     busy_since: float | None = None
     settled_at: float = -math.inf
@@ -379,6 +399,16 @@ def landed_checks(state: TabState, gen: int, checks: Checks) -> TabState | None:
     if not _current(state, gen) or state.time is None or checks.time_key != state.time.key:
         return None
     return dataclasses.replace(state, checks=checks, stage=4)
+
+
+def landed_table(state: TabState, result: TableResult, run: int, key: Hashable) -> TabState | None:
+    """A snapshot of the Strategies tab's run ``run`` (its table ``result``, run for inputs of
+    ``key``); None for one of an older run than the table shown."""
+    old = state.table
+    if old is not None and run < old.run:
+        return None
+    number = 1 if old is None else old.number + 1
+    return dataclasses.replace(state, table=TableShown(result, run, key, number))
 
 
 def failed(state: TabState, gen: int, message: str, time_only: bool, now: float) -> TabState | None:
