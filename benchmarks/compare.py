@@ -4,10 +4,11 @@ Run: ``.venv/bin/python benchmarks/compare.py REV [--bench NAME] [--pairs N] [--
 e.g. ``.venv/bin/python benchmarks/compare.py 8ab7007 --bench bench_sim -- --quick``.
 
 REV is checked out into a temporary git worktree (``git worktree add --detach``, removed and
-pruned afterwards whatever happens). The benchmark ``benchmarks/NAME.py`` (default
-``bench_sim``; ``NAME`` with or without ``.py``) is run with this interpreter in the worktree
-and in this tree alternately — old, new, old, new … for N pairs (default 3) — each with its
-tree as the working directory and first on ``PYTHONPATH``, so that each imports its own code
+pruned afterwards whatever happens, also on Ctrl-C or SIGTERM). The benchmark
+``benchmarks/NAME.py`` (default ``bench_sim``; ``NAME`` with or without ``.py``) is run with
+this interpreter in the worktree and in this tree alternately — old, new, old, new … for N
+pairs (default 3) — each with its tree as the working directory and first on ``PYTHONPATH``,
+so that each imports its own code
 (the benchmarks also put their own root first on ``sys.path``). Before the pairs each tree runs
 the benchmark once, untimed (``--no-warmup`` skips it): numba caches compiled code per source
 path, and the worktree's sources are new to it.
@@ -33,10 +34,12 @@ import math
 import os
 import re
 import shutil
+import signal
 import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -347,11 +350,33 @@ def _arguments(argv: Sequence[str]) -> tuple[argparse.Namespace, list[str]]:
     return args, argv[cut + 1 :]
 
 
+@contextlib.contextmanager
+def _sigterm_exits() -> Iterator[None]:
+    """SIGTERM (``kill``, a CI timeout) raises SystemExit here, as Ctrl-C raises
+    KeyboardInterrupt: the running benchmark is killed and the worktree removed on the way out
+    (Python's default for SIGTERM ends the process at once, leaving both behind)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def _exit(signum: int, _frame: object) -> None:
+        raise SystemExit(128 + signum)
+
+    previous = signal.signal(signal.SIGTERM, _exit)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def main(argv: Sequence[str] | None = None, repo: Path = ROOT, runner: Runner = run_bench) -> int:
     """The command line; returns the exit status (2 with a one-line message on an error)."""
     args, extra = _arguments(sys.argv[1:] if argv is None else argv)
     try:
-        lines = compare(repo, args.rev, args.bench, args.pairs, extra, runner, not args.no_warmup)
+        with _sigterm_exits():
+            lines = compare(
+                repo, args.rev, args.bench, args.pairs, extra, runner, not args.no_warmup
+            )
     except CompareError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

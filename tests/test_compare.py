@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import signal
 import subprocess
 import sys
 from collections.abc import Sequence
@@ -24,6 +26,7 @@ from benchmarks.compare import (
     ratio,
     table,
 )
+from tests.waiting import wait_until
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -225,3 +228,36 @@ def test_the_script_runs_as_a_command() -> None:
         check=False,
     )
     assert done.returncode == 2 and done.stderr.startswith("error: unknown revision")
+
+
+def test_sigterm_kills_the_benchmark_and_removes_the_worktree(fake_repo: tuple[Path, str]) -> None:
+    """``kill`` (or a CI timeout) during a run: the benchmark's process ends and the worktree
+    is removed, as on Ctrl-C (Python's default for SIGTERM left both behind)."""
+    repo, _ = fake_repo
+    (repo / "benchmarks" / "bench_slow.py").write_text(
+        "import os, pathlib, sys, time\n"
+        "pathlib.Path(sys.argv[-1]).write_text(str(os.getpid()))\n"
+        "time.sleep(120)\n"
+    )
+    _git(repo, "add", "benchmarks/bench_slow.py")
+    who = ("-c", "user.name=test", "-c", "user.email=test@example.invalid")
+    _git(repo, *who, "commit", "-q", "-m", "slow")
+    commit = _git(repo, "rev-parse", "HEAD")
+    pid_file = repo.parent / "bench.pid"
+    argv = [commit, "--bench", "bench_slow", "--no-warmup", "--", str(pid_file)]
+    code = (
+        "import sys; from pathlib import Path; from benchmarks import compare; "
+        f"sys.exit(compare.main({argv!r}, repo=Path({str(repo)!r})))"
+    )
+    proc = subprocess.Popen([sys.executable, "-c", code], cwd=REPO)
+    try:
+        wait_until(lambda: pid_file.exists() and pid_file.read_text(), 60, "the benchmark's pid")
+        bench_pid = int(pid_file.read_text())
+        assert _git(repo, "worktree", "list").count("\n") == 1  # REV's worktree is there
+        proc.terminate()
+        assert proc.wait(30) == 128 + signal.SIGTERM
+    finally:
+        proc.kill()
+    assert _git(repo, "worktree", "list").count("\n") == 0, "the worktree was left"
+    with pytest.raises(ProcessLookupError):
+        os.kill(bench_pid, 0)
