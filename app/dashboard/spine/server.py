@@ -21,11 +21,13 @@ import time
 
 import viser
 
+from app.dashboard.compute.laws import paper_laws
 from app.dashboard.spine import viser_fixes
 from app.dashboard.spine.session import ClientSession
 from app.explore.engine import close_all_engines
 from app.paper.data import PaperData
 from model.quoted_facts import ModelFacts, model_facts
+from model.timedomain.laws.registry import CONTROLLER_NAMES
 from model.timedomain.simulate import warm_up
 
 __all__ = [
@@ -159,9 +161,15 @@ class DashboardServer:
         self.server.on_client_disconnect(self._on_disconnect)
 
     def _warm_up(self) -> None:
+        """The loops of the laws every page simulates (the paper's three,
+        :func:`app.dashboard.compute.laws.time_laws`) first: ``warm`` is set once they are
+        there, the model's facts follow, then every other law's loop (each law has a loop of
+        its own, ~30 s of compiling each on a clean clone, which a page that picks another law
+        meanwhile pays on that law's first run)."""
+        first = paper_laws()
         t0 = time.perf_counter()
         try:
-            warm_up()
+            warm_up(first)
         finally:
             self.warm.set()
         log.info("simulation kernel ready in %.1f s", time.perf_counter() - t0)
@@ -172,6 +180,12 @@ class DashboardServer:
         else:
             self.facts_ready.set()
             log.info("model facts ready")
+        try:
+            warm_up(tuple(n for n in CONTROLLER_NAMES if n not in first))
+        except Exception:  # the law's first run reports it in its tab
+            log.exception("loading the other laws' simulation loops failed")
+        else:
+            log.info("every law's simulation loop ready in %.1f s", time.perf_counter() - t0)
 
     def facts(self) -> ModelFacts | None:
         """The model's numbers the dashboard's text quotes, or None until computed."""
