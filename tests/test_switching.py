@@ -46,6 +46,7 @@ from model.timedomain.controllers import (
     controller_from_name,
     controller_resistance,
 )
+from model.timedomain.laws.registry import LAWS as REGISTERED_LAWS
 from model.timedomain.metrics import SimulationMetrics, simulation_metrics
 from model.timedomain.simulate import default_time_step, integrate, simulate
 from model.timedomain.step import kernel_constants
@@ -521,4 +522,5 @@ def test_helpers_that_inline_other_modules_are_not_cached_on_disk() -> None:
     digest = hashlib.sha256()
     for module in (loop.step, switching, loop.hermite, loop.controllers, loop.rates, sliding):
         digest.update(Path(str(module.__file__)).read_bytes())
+    digest.update(repr([(law.name, law.kind) for law in REGISTERED_LAWS]).encode())  # the kinds
     assert digest.hexdigest() in cells
