@@ -77,7 +77,8 @@ def test_dashboard_cautions_a_strategy_whose_metrics_move(capsys) -> None:
 def test_verify_of_a_run_at_the_smallest_step_is_a_clear_error() -> None:
     s = Scenario(duration_s=1.0, settle_s=0.0)
     result = s.simulate(time_step_s=1e-5)
-    with pytest.raises(ValueError, match="time_step"):
+    with pytest.raises(ValueError, match=r"--verify cannot rerun at half the time step: 5e-06 s "
+                       r"is below the smallest time step 1e-05 s"):  # fmt: skip
         verify(s, result)
 
 

@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
+from model.limits import MIN_TIME_STEP_S
+
 if TYPE_CHECKING:  # annotations only: light to import, `emd-lab sim --help` quotes CAUTION_LIMIT
     from model.scenario import Scenario
     from model.timedomain.metrics import SimulationMetrics
@@ -56,7 +58,14 @@ def verify(scenario: Scenario, result: SimulationResult) -> dict[str, float]:
         If half the step is below the smallest allowed step (the run is already as fine as
         the integrator goes).
     """
-    half = scenario.simulate(time_step_s=result.time_step_s / 2.0)
+    step = result.time_step_s / 2.0
+    if step < MIN_TIME_STEP_S:
+        raise ValueError(
+            f"--verify cannot rerun at half the time step: {step:.3g} s is below the smallest "
+            f"time step {MIN_TIME_STEP_S:g} s (this run's {result.time_step_s:.3g} s is already "
+            "near the finest the integrator takes); run without --verify"
+        )
+    half = scenario.simulate(time_step_s=step)
     return relative_differences(scenario.metrics(result), scenario.metrics(half))
 
 
