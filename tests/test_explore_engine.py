@@ -16,6 +16,7 @@ import pytest
 from distributed import LocalCluster
 
 from app.explore import engine as engine_module
+from app.explore import workers as workers_module
 from app.explore.engine import (
     RUN_COST_S_PER_SIMULATED_S,
     Engine,
@@ -151,8 +152,8 @@ def test_workers_get_a_writable_numba_cache(
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "cache"))
     assert worker_environment() == {"NUMBA_CACHE_DIR": str(tmp_path / "cache")}
     monkeypatch.setenv("NUMBA_CACHE_DIR", "/proc/not-writable")
-    monkeypatch.setattr(engine_module, "_writable", lambda path: path.startswith(str(tmp_path)))
-    monkeypatch.setattr(engine_module.tempfile, "gettempdir", lambda: str(tmp_path))
+    monkeypatch.setattr(workers_module, "_writable", lambda path: path.startswith(str(tmp_path)))
+    monkeypatch.setattr(workers_module.tempfile, "gettempdir", lambda: str(tmp_path))
     env = worker_environment()
     assert env == {"NUMBA_CACHE_DIR": os.path.join(str(tmp_path), f"emd-lab-numba-{os.getuid()}")}
 
